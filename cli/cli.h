@@ -1,0 +1,69 @@
+/* cli.h - the propcond command-line driver: one option table per command
+ * gives both parsing and --help. Exit codes: 0 ok, 1 run failed, 2 usage or
+ * config error. Commands live in cli/cmd_<name>.c and are listed once in
+ * cli/commands.c. */
+#ifndef PC_CLI_H
+#define PC_CLI_H
+#include "pc_config.h"
+#include "pc_core.h"
+#include "pc_units.h"
+
+enum { PC_EXIT_OK = 0, PC_EXIT_FAILED = 1, PC_EXIT_USAGE = 2 };
+
+typedef enum { PC_OPT_FLAG, PC_OPT_STRING, PC_OPT_INT, PC_OPT_MULTI } pc_opt_kind;
+
+/* One option: parsed into the command's options struct at `offset`:
+ * FLAG -> int (set to 1), STRING -> const char *, INT -> long,
+ * MULTI -> pc_cli_multi (repeatable strings, e.g. --set). */
+typedef struct {
+  char short_name;       /* 0 if none */
+  const char *long_name; /* without "--" */
+  pc_opt_kind kind;
+  size_t offset;
+  const char *metavar;   /* "FILE", "N" */
+  const char *help;
+} pc_cli_opt;
+
+#define PC_CLI_MULTI_MAX 64
+typedef struct { int n; const char *v[PC_CLI_MULTI_MAX]; } pc_cli_multi;
+
+/* Options every command shares; a command's options struct begins with it. */
+typedef struct {
+  const char *output;   /* -o/--output FILE */
+  pc_cli_multi set;     /* --set key.path=value (repeatable) */
+  int quiet;            /* -q */
+  int verbose;          /* -v */
+  int help;             /* -h/--help */
+  const char *pos[8];   /* positional arguments */
+  int npos;
+} pc_cli_common;
+
+/* Environment handed to a command: its context, units, and an interrupt flag
+ * set by SIGINT/SIGTERM. */
+typedef struct {
+  pc_ctx *ctx;
+  pc_units *units;
+  volatile int *interrupted;
+} pc_cli_env;
+
+typedef struct {
+  const char *name;
+  const char *summary;       /* one line for `propcond --help` */
+  const char *usage;         /* "CONFIG -o RUN.h5 [options]" */
+  const char *description;   /* paragraph for `propcond NAME --help` */
+  const pc_cli_opt *opts;    /* command-specific options (the common ones are added) */
+  int nopts;
+  size_t opts_size;          /* sizeof the command's options struct */
+  int min_pos, max_pos;      /* positional argument count */
+  int (*run)(pc_cli_env *env, void *opts); /* returns an exit code */
+} pc_cli_command;
+
+/* All commands, NULL-terminated (cli/commands.c). */
+extern const pc_cli_command *const pc_cli_commands[];
+
+/* Load a config file and apply the --set overrides; prints the diagnostics
+ * and returns PC_EXIT_USAGE on any problem, PC_EXIT_OK otherwise. */
+int pc_cli_load_config(pc_cli_env *env, const char *path, const pc_cli_multi *set, pc_cfg **cfg);
+/* Print a failing status from ctx as "propcond: error: ..." and return PC_EXIT_FAILED. */
+int pc_cli_fail(pc_cli_env *env, const char *what);
+#endif
