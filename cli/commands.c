@@ -1,0 +1,11 @@
+/* commands.c - the one list of propcond commands. Add a command: write
+ * cli/cmd_<name>.c defining `const pc_cli_command pc_cmd_<name>` and add one
+ * line to each list below. */
+#include "cli.h"
+
+extern const pc_cli_command pc_cmd_check;
+
+const pc_cli_command *const pc_cli_commands[] = {
+    &pc_cmd_check,
+    NULL,
+};
