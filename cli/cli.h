@@ -66,4 +66,16 @@ extern const pc_cli_command *const pc_cli_commands[];
 int pc_cli_load_config(pc_cli_env *env, const char *path, const pc_cli_multi *set, pc_cfg **cfg);
 /* Print a failing status from ctx as "propcond: error: ..." and return PC_EXIT_FAILED. */
 int pc_cli_fail(pc_cli_env *env, const char *what);
+
+
+/* Config kinds that `check` (and every command) can validate: `resolve`
+ * resolves every section of a config of that kind, adding diagnostics to cfg,
+ * and returns PC_ERR_CONFIG when any was added (cli/kinds.c). */
+typedef struct {
+  const char *kind;
+  const char *what;
+  pc_status (*resolve)(pc_cfg *cfg);
+} pc_cli_kind;
+extern const pc_cli_kind pc_cli_kinds[]; /* terminated by an entry with kind NULL */
+const pc_cli_kind *pc_cli_find_kind(const char *kind);
 #endif

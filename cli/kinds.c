@@ -1,0 +1,16 @@
+/* kinds.c - the one list of config kinds and the module function that
+ * resolves each (used by `check` and by the commands). */
+#include <string.h>
+
+#include "cli.h"
+
+const pc_cli_kind pc_cli_kinds[] = {
+    {NULL, NULL, NULL},
+};
+
+const pc_cli_kind *pc_cli_find_kind(const char *kind)
+{
+  for (int i = 0; pc_cli_kinds[i].kind; i++)
+    if (strcmp(pc_cli_kinds[i].kind, kind) == 0) return &pc_cli_kinds[i];
+  return NULL;
+}
