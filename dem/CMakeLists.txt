@@ -1,5 +1,13 @@
 # pcdem: the 3-D DEM oedometer with fragment-replacement breakage. Depends on pccore only.
 file(GLOB PC_DEM_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
-add_library(pcdem STATIC ${PC_DEM_SRC})
-target_include_directories(pcdem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pcdem PUBLIC pccore GSL::gsl m)
+# A folder without sources yet still gives an (interface) target, so the tree
+# configures while a module is being written.
+if(PC_DEM_SRC)
+  add_library(pcdem STATIC ${PC_DEM_SRC})
+  set(_SCOPE PUBLIC)
+else()
+  add_library(pcdem INTERFACE)
+  set(_SCOPE INTERFACE)
+endif()
+target_include_directories(pcdem ${_SCOPE} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pcdem ${_SCOPE} pccore GSL::gsl m)
