@@ -68,6 +68,12 @@ int pc_cli_load_config(pc_cli_env *env, const char *path, const pc_cli_multi *se
 int pc_cli_fail(pc_cli_env *env, const char *what);
 
 
+/* Find a command by name (NULL if none). */
+const pc_cli_command *pc_cli_find_command(const char *name);
+/* Parse argv (argv[0] ignored, argv[1] the command) with the command's option
+ * table and run it in env: lets `study` chain commands with their own caching. */
+int pc_cli_run_argv(pc_cli_env *env, int argc, char **argv);
+
 /* Config kinds that `check` (and every command) can validate: `resolve`
  * resolves every section of a config of that kind, adding diagnostics to cfg,
  * and returns PC_ERR_CONFIG when any was added (cli/kinds.c). */

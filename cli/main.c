@@ -197,6 +197,39 @@ int pc_cli_fail(pc_cli_env *env, const char *what)
   return PC_EXIT_FAILED;
 }
 
+const pc_cli_command *pc_cli_find_command(const char *name)
+{
+  for (int i = 0; pc_cli_commands[i]; i++)
+    if (strcmp(pc_cli_commands[i]->name, name) == 0) return pc_cli_commands[i];
+  return NULL;
+}
+
+int pc_cli_run_argv(pc_cli_env *env, int argc, char **argv)
+{
+  const pc_cli_command *cmd = argc >= 2 ? pc_cli_find_command(argv[1]) : NULL;
+  if (!cmd) {
+    fprintf(stderr, "propcond: unknown command '%s' (see propcond --help)\n", argc >= 2 ? argv[1] : "");
+    return PC_EXIT_USAGE;
+  }
+  void *opts = calloc(1, cmd->opts_size);
+  if (!opts) {
+    fprintf(stderr, "propcond: error: out of memory\n");
+    return PC_EXIT_FAILED;
+  }
+  int rc = parse_args(cmd, argc, argv, opts);
+  if (rc == 0 && ((pc_cli_common *)opts)->help) {
+    command_help(cmd);
+  } else if (rc == 0) {
+    pc_cli_common *com = opts;
+    pc_log_level saved = env->ctx->verbosity;
+    env->ctx->verbosity = com->verbose ? PC_LOG_INFO : (com->quiet ? PC_LOG_ERROR : saved);
+    rc = cmd->run(env, opts);
+    env->ctx->verbosity = saved;
+  }
+  free(opts);
+  return rc;
+}
+
 int main(int argc, char **argv)
 {
   if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0) {
@@ -209,34 +242,13 @@ int main(int argc, char **argv)
            PC_HAVE_MPI ? "yes" : "no");
     return PC_EXIT_OK;
   }
-  const pc_cli_command *cmd = NULL;
-  for (int i = 0; pc_cli_commands[i]; i++)
-    if (strcmp(pc_cli_commands[i]->name, argv[1]) == 0) cmd = pc_cli_commands[i];
-  if (!cmd) {
+  if (!pc_cli_find_command(argv[1])) {
     fprintf(stderr, "propcond: unknown command '%s' (see propcond --help)\n", argv[1]);
     return PC_EXIT_USAGE;
   }
 
-  void *opts = calloc(1, cmd->opts_size);
-  if (!opts) {
-    fprintf(stderr, "propcond: error: out of memory\n");
-    return PC_EXIT_FAILED;
-  }
-  int rc = parse_args(cmd, argc, argv, opts);
-  if (rc == 0 && ((pc_cli_common *)opts)->help) {
-    command_help(cmd);
-    free(opts);
-    return PC_EXIT_OK;
-  }
-  if (rc != 0) {
-    free(opts);
-    return rc;
-  }
-
   pc_ctx ctx;
   pc_ctx_init(&ctx);
-  pc_cli_common *com = opts;
-  ctx.verbosity = com->verbose ? PC_LOG_INFO : (com->quiet ? PC_LOG_ERROR : PC_LOG_WARN);
   ctx.interrupt = &interrupted_int;
 
   struct sigaction sa;
@@ -249,13 +261,11 @@ int main(int argc, char **argv)
   pc_units *units = NULL;
   if (pc_units_create(&ctx, &units) != PC_OK) {
     fprintf(stderr, "propcond: error: %s\n", ctx.msg);
-    free(opts);
     return PC_EXIT_FAILED;
   }
   pc_cli_env env = {&ctx, units, &interrupted_int};
-  rc = cmd->run(&env, opts);
+  int rc = pc_cli_run_argv(&env, argc, argv);
   pc_units_destroy(&units);
-  free(opts);
   if (rc == PC_EXIT_FAILED && interrupted_flag) fprintf(stderr, "propcond: interrupted\n");
   return rc;
 }
