@@ -1,0 +1,144 @@
+/* dem.h - the DEM oedometer: public contract of pcdem (DESIGN.md section 1).
+ * A scene is N spheres in a rigid cylinder (bottom plane, side wall, top
+ * platen); it is prepared to a target void ratio, then loaded by the platen.
+ * Parameters are a transparent struct (configs and tests fill it); the scene
+ * is an opaque handle. Everything is SI. Thread safety: a scene and its
+ * context belong to one thread; different scenes share nothing, so two scenes
+ * run side by side in two threads and give the same results as alone.
+ * Documentation of the method and its choices: docs/dem.md. */
+#ifndef DEM_H
+#define DEM_H
+#include <stddef.h>
+
+#include "frm_params.h"
+#include "pc_config.h"
+#include "pc_core.h"
+#include "pc_store.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct dem_scene dem_scene;
+
+/* Scene parameters (all SI). dem_params_default gives the reference scene of
+ * DESIGN.md section 1 with breakage off; the config schema (dem_schema) has
+ * the same defaults. */
+typedef struct {
+  long seed;                 /* RNG seed of the pack generation, - */
+  /* cell */
+  double cell_diameter;      /* inner diameter D of the rigid cylinder, m */
+  double cell_height;        /* pack height H at the target void ratio, m */
+  /* particles */
+  double particle_diameter;  /* mean sphere diameter d0, m */
+  long particle_count;       /* N; 0 = from D, H, d0 and e0 */
+  double particle_density;   /* solid density, kg/m^3 */
+  double void_ratio;         /* target initial void ratio e0, - */
+  double size_spread;        /* diameters uniform in d0 (1 +- spread), - (0: monodisperse) */
+  /* particle-particle contact (Hertz-Mindlin) */
+  double youngs_modulus;     /* E of the particles, Pa */
+  double poisson_ratio;      /* nu of the particles, - */
+  double friction;           /* Coulomb coefficient particle-particle, - */
+  /* particle-wall contact (linear) */
+  double wall_stiffness;     /* effective normal modulus E_w: k_n = pi r E_w, Pa */
+  double wall_shear_stiffness; /* effective shear modulus: k_s = pi r E_ws, Pa */
+  double wall_friction;      /* Coulomb coefficient particle-wall, - */
+  /* damping, gravity, time */
+  double damping_local;      /* PFC local damping coefficient alpha, - */
+  double gravity;            /* magnitude of gravity (along -z), m/s^2 */
+  double safety_factor;      /* time step = factor * critical step, - */
+  double time_step;          /* fixed step, s; 0 = auto from the critical step */
+  /* pack preparation */
+  double pack_friction;      /* particle-particle friction during deposition, - */
+  double pack_loose_void_ratio; /* void ratio of the random cloud the deposition starts from, - */
+  double pack_gravity_factor;   /* gravity multiplier during deposition only, - */
+  double pack_velocity;      /* platen speed when compacting to e0, m/s */
+  double pack_ke_tol;        /* settled when kinetic energy / (N m g d0) is below this, - */
+  double pack_ubf_tol;       /* ... and the unbalanced-force ratio below this, - */
+  long pack_max_steps;       /* cap on steps of each preparation stage, - */
+  /* loading */
+  double loading_velocity;   /* platen speed, m/s (downwards) */
+  double target_stress;      /* stop when the platen stress reaches this, Pa */
+  double max_strain;         /* ... or when the axial strain reaches this, - */
+  double density_scaling;    /* factor on particle density during loading (1 = off), - */
+  /* records */
+  double strain_increment;   /* one record row per this axial strain, - */
+  pc_list snapshot_stresses; /* snapshot + PSD when the platen stress first passes each, Pa */
+  /* breakage (DESIGN.md section 2; dem/frm*.c) */
+  dem_frm_params breakage;
+  char breakage_scheme[PC_STR_MAX]; /* staging for breakage.scheme as read from a config */
+} dem_params;
+
+/* The reference scene (DESIGN.md section 1, breakage off). */
+void dem_params_default(dem_params *p);
+
+/* Config schema of `kind: dem` and its resolution. dem_params_from_config
+ * starts from dem_params_default, resolves every key (diagnostics go into cfg),
+ * then checks combinations no single range can (particles larger than the
+ * cell, void ratio below any packing, a fixed step above the critical one...).
+ * Returns PC_ERR_CONFIG when any diagnostic was added. */
+extern const pc_schema dem_schema;
+pc_status dem_params_from_config(pc_cfg *cfg, dem_params *p);
+/* `check` hook (cli/kinds.c): resolves a dem config into a scratch struct. */
+pc_status dem_cfg_check(pc_cfg *cfg);
+/* Physical consistency of a filled struct; the first problem is raised into
+ * ctx (PC_ERR_INVALID) with a reason. dem_scene_create calls it. */
+pc_status dem_params_check(pc_ctx *ctx, const dem_params *p);
+/* Particle count from D, H, d0, e0 (DESIGN.md section 1): round(V_cell/(1+e0)/V_sphere). */
+long dem_params_count(const dem_params *p);
+
+/* Counters and results of a run (filled by dem_run / dem_run_to_store). */
+typedef struct {
+  long particles;            /* N at the end */
+  long broken;               /* particles replaced by breakage */
+  long steps_prep;           /* steps of pack preparation */
+  long steps_load;           /* steps of loading */
+  long nbr_builds;           /* neighbour-list rebuilds */
+  double dt;                 /* time step used in loading, s */
+  double dt_critical;        /* critical step it was derived from, s */
+  double e0;                 /* void ratio reached by the preparation, - */
+  double h0;                 /* pack height at e0, m */
+  double final_stress;       /* platen stress at the end, Pa */
+  double final_strain;       /* axial strain at the end, - */
+  double max_inertial;       /* largest inertial number during loading above 1 kPa, - */
+  long records;              /* rows in the records table */
+  double wall_s;             /* wall-clock time of the whole run, s */
+  double t_detect, t_force, t_integrate; /* time split, s */
+  double particle_steps_per_s; /* (N x steps) / wall time of stepping, 1/s */
+  int failed;                /* 1 when the run stopped on an error */
+} dem_summary;
+
+/* Progress callback: called after each record row; return non-zero to stop
+ * (the run ends with PC_ERR_INTERRUPTED, keeping what was recorded). */
+typedef int (*dem_progress_fn)(void *ud, const char *stage, double strain, double stress,
+                               double target_stress, double elapsed_s);
+
+/* Create a scene (allocates everything the step loop needs) and destroy it. */
+pc_status dem_scene_create(pc_ctx *ctx, const dem_params *p, dem_scene **out);
+void dem_scene_destroy(dem_scene **s);
+
+/* Run the whole scene: prepare the pack, load to the target, and write under
+ * `group` of `st`: records table (group/records), snapshots, PSDs, counters,
+ * timers, the resolved params (group/params, group/params_text when cfg_text
+ * is given). On failure keeps what was recorded, writes the status into
+ * group's attribute "status" and returns the failing status. `cb` may be NULL.
+ * The XDMF sidecar for snapshots is written by dem_write_xdmf once the store
+ * is committed (its path is known then). */
+pc_status dem_run_to_store(pc_ctx *ctx, const dem_params *p, pc_store *st, const char *group,
+                           const char *cfg_text, dem_progress_fn cb, void *cb_ud,
+                           dem_summary *summary);
+
+/* XDMF sidecar for the snapshots of `group` in the store file h5_path: writes
+ * xmf_path referring to the datasets by the h5 file's base name (ParaView
+ * opens it when both files sit side by side). */
+pc_status dem_write_xdmf(pc_ctx *ctx, const char *h5_path, const char *group, const char *xmf_path);
+
+/* Record table columns (first eleven are the contract of docs/store.md). */
+#define DEM_NCOLS 20
+extern const char *const dem_record_columns[DEM_NCOLS];
+extern const char *const dem_record_units[DEM_NCOLS];
+
+#ifdef __cplusplus
+}
+#endif
+#endif

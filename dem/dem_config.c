@@ -1,0 +1,239 @@
+/* dem_config.c - the `kind: dem` config schema (one const key table), the
+ * reference defaults in C, and the physical-consistency checks that no single
+ * key range can express. Key names are a contract (configs, broken-config
+ * tests, grids): add keys, never rename them. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "dem.h"
+#include "frm.h"
+
+#define DEM_PI 3.14159265358979323846
+#define OFF(f) offsetof(dem_params, f)
+#define BIG 1e300
+
+static const pc_key dem_keys[] = {
+    {"seed", PC_KEY_INT, NULL, 0, 9.2e18, "1", OFF(seed), NULL, "RNG seed of the pack generation"},
+    {"cell.diameter", PC_KEY_QUANTITY, "m", 1e-6, 10, "10 mm", OFF(cell_diameter), NULL,
+     "inner diameter D of the rigid cylinder"},
+    {"cell.height", PC_KEY_QUANTITY, "m", 1e-6, 10, "2 mm", OFF(cell_height), NULL,
+     "pack height H at the target void ratio (sets N with e0 when particles.count is 0)"},
+    {"particles.diameter", PC_KEY_QUANTITY, "m", 1e-7, 1, "0.7 mm", OFF(particle_diameter), NULL,
+     "mean sphere diameter d0"},
+    {"particles.count", PC_KEY_INT, NULL, 0, 1e8, "0", OFF(particle_count), NULL,
+     "number of spheres; 0 = round(pi R^2 H / (1+e0) / (pi d0^3/6))"},
+    {"particles.density", PC_KEY_QUANTITY, "kg/m^3", 1, 1e5, "1200 kg/m^3", OFF(particle_density), NULL,
+     "solid density of the particles"},
+    {"particles.void_ratio", PC_KEY_REAL, NULL, 0.2, 20, "0.9", OFF(void_ratio), NULL,
+     "target initial void ratio e0 = (V_cell - V_solid)/V_solid"},
+    {"particles.size_spread", PC_KEY_REAL, NULL, 0, 0.5, "0", OFF(size_spread), NULL,
+     "diameters uniform in d0 (1 +- spread); 0 = monodisperse"},
+    {"contact.youngs_modulus", PC_KEY_QUANTITY, "Pa", 1e3, 1e13, "11 GPa", OFF(youngs_modulus), NULL,
+     "Young's modulus E of the particles (Hertz-Mindlin)"},
+    {"contact.poisson_ratio", PC_KEY_REAL, NULL, 0, 0.4999, "0.2", OFF(poisson_ratio), NULL,
+     "Poisson ratio of the particles"},
+    {"contact.friction", PC_KEY_REAL, NULL, 0, 10, "0.5", OFF(friction), NULL,
+     "particle-particle Coulomb friction coefficient"},
+    {"wall.stiffness", PC_KEY_QUANTITY, "Pa", 1e3, 1e13, "1 GPa", OFF(wall_stiffness), NULL,
+     "effective wall modulus E_w; linear normal stiffness k_n = pi r E_w (PFC deformability)"},
+    {"wall.shear_stiffness", PC_KEY_QUANTITY, "Pa", 0, 1e13, "1 GPa", OFF(wall_shear_stiffness), NULL,
+     "effective wall shear modulus; k_s = pi r E_ws"},
+    {"wall.friction", PC_KEY_REAL, NULL, 0, 10, "0", OFF(wall_friction), NULL,
+     "particle-wall Coulomb friction coefficient (all three walls)"},
+    {"damping.local", PC_KEY_REAL, NULL, 0, 0.99, "0.7", OFF(damping_local), NULL,
+     "PFC local damping alpha: each force/moment component reduced by alpha |F| sign(v)"},
+    {"gravity", PC_KEY_QUANTITY, "m/s^2", 0, 1e4, "9.81 m/s^2", OFF(gravity), NULL,
+     "gravitational acceleration (along -z)"},
+    {"time.safety_factor", PC_KEY_REAL, NULL, 1e-3, 1, "0.15", OFF(safety_factor), NULL,
+     "time step = factor x min(Rayleigh step, linear wall step)"},
+    {"time.step", PC_KEY_QUANTITY, "s", 0, 1, "0 s", OFF(time_step), NULL,
+     "fixed time step; 0 = automatic; above the critical step is an error"},
+    {"pack.friction", PC_KEY_REAL, NULL, 0, 10, "0.5", OFF(pack_friction), NULL,
+     "particle-particle friction during deposition (higher gives a looser pack)"},
+    {"pack.loose_void_ratio", PC_KEY_REAL, NULL, 0.5, 50, "2", OFF(pack_loose_void_ratio), NULL,
+     "void ratio of the random cloud the deposition starts from (sets its cell height)"},
+    {"pack.gravity_factor", PC_KEY_REAL, NULL, 1, 1e5, "100", OFF(pack_gravity_factor), NULL,
+     "gravity multiplier during deposition only (shortens the fall; restored before loading)"},
+    {"pack.velocity", PC_KEY_QUANTITY, "m/s", 1e-6, 100, "0.05 m/s", OFF(pack_velocity), NULL,
+     "platen speed while compacting the deposit to e0"},
+    {"pack.ke_tol", PC_KEY_REAL, NULL, 0, 1, "1e-6", OFF(pack_ke_tol), NULL,
+     "settled when kinetic energy / (N m g d0) is below this"},
+    {"pack.ubf_tol", PC_KEY_REAL, NULL, 0, 1, "0.02", OFF(pack_ubf_tol), NULL,
+     "settled when the unbalanced-force ratio is below this"},
+    {"pack.max_steps", PC_KEY_INT, NULL, 100, 1e10, "2000000", OFF(pack_max_steps), NULL,
+     "cap on the steps of each preparation stage (exceeding it is an error)"},
+    {"loading.velocity", PC_KEY_QUANTITY, "m/s", 1e-6, 100, "0.1 m/s", OFF(loading_velocity), NULL,
+     "platen speed (downwards)"},
+    {"loading.target_stress", PC_KEY_QUANTITY, "Pa", 1, 1e11, "35 MPa", OFF(target_stress), NULL,
+     "stop when the platen stress reaches this"},
+    {"loading.max_strain", PC_KEY_REAL, NULL, 1e-6, 0.9, "0.5", OFF(max_strain), NULL,
+     "stop when the axial strain reaches this"},
+    {"loading.density_scaling", PC_KEY_REAL, NULL, 1, 1e8, "1", OFF(density_scaling), NULL,
+     "factor on particle density during loading (1 = off); recorded, raises the inertial number"},
+    {"records.strain_increment", PC_KEY_REAL, NULL, 1e-7, 0.1, "0.0005", OFF(strain_increment), NULL,
+     "one record row per this axial strain"},
+    {"records.snapshot_stresses", PC_KEY_QUANTITY_LIST, "Pa", 0, 1e11, "[5 MPa, 35 MPa]",
+     OFF(snapshot_stresses), NULL, "particle snapshot + size distribution when the platen stress first passes each"},
+    {"breakage.enabled", PC_KEY_BOOL, NULL, 0, 1, "false", OFF(breakage.enabled), NULL,
+     "particle breakage by fragment replacement (DESIGN section 2)"},
+    {"breakage.strength", PC_KEY_ENUM, NULL, 0, 1, "deterministic", OFF(breakage.strength_mode),
+     "deterministic|weibull", "strength per size, or a per-particle Weibull draw"},
+    {"breakage.sigma0", PC_KEY_QUANTITY, "Pa", 1, 1e12, "90 MPa", OFF(breakage.sigma0), NULL,
+     "characteristic strength F/d^2 at d_ref (37 % survival)"},
+    {"breakage.d_ref", PC_KEY_QUANTITY, "m", 1e-7, 1, "0.7 mm", OFF(breakage.d_ref), NULL,
+     "reference diameter of sigma0"},
+    {"breakage.weibull_m", PC_KEY_REAL, NULL, 0.1, 100, "3", OFF(breakage.weibull_m), NULL,
+     "Weibull modulus m"},
+    {"breakage.scheme", PC_KEY_STRING, NULL, 0, -1, "two_equal", OFF(breakage_scheme), NULL,
+     "replacement scheme (two_equal, three_equal, four_equal, inside_grow)"},
+    {"breakage.check_every", PC_KEY_INT, NULL, 1, 1e9, "100", OFF(breakage.check_every), NULL,
+     "steps between criterion checks"},
+    {"breakage.min_diameter", PC_KEY_QUANTITY, "m", 0, 1, "0.1 mm", OFF(breakage.min_diameter), NULL,
+     "comminution limit: smaller particles do not break"},
+    {"breakage.fines", PC_KEY_ENUM, NULL, 0, 1, "keep", OFF(breakage.fines), "keep|remove",
+     "particles below the limit are kept, or removed as fines (mass reported)"},
+    {"breakage.ubf_tol", PC_KEY_REAL, NULL, 0, 1, "0.01", OFF(breakage.ubf_tol), NULL,
+     "unbalanced-force ratio tolerance of the re-equilibration after an event"},
+    {"breakage.max_cycles", PC_KEY_INT, NULL, 1, 1e9, "20000", OFF(breakage.max_cycles), NULL,
+     "cap on equilibration cycles per event"},
+};
+
+const pc_schema dem_schema = {"dem", dem_keys, sizeof dem_keys / sizeof dem_keys[0]};
+
+void dem_params_default(dem_params *p)
+{
+  memset(p, 0, sizeof *p);
+  p->seed = 1;
+  p->cell_diameter = 10e-3;
+  p->cell_height = 2e-3;
+  p->particle_diameter = 0.7e-3;
+  p->particle_count = 0;
+  p->particle_density = 1200;
+  p->void_ratio = 0.9;
+  p->size_spread = 0;
+  p->youngs_modulus = 11e9;
+  p->poisson_ratio = 0.2;
+  p->friction = 0.5;
+  p->wall_stiffness = 1e9;
+  p->wall_shear_stiffness = 1e9;
+  p->wall_friction = 0;
+  p->damping_local = 0.7;
+  p->gravity = 9.81;
+  p->safety_factor = 0.15;
+  p->time_step = 0;
+  p->pack_friction = 0.5;
+  p->pack_loose_void_ratio = 2.0;
+  p->pack_gravity_factor = 100;
+  p->pack_velocity = 0.05;
+  p->pack_ke_tol = 1e-6;
+  p->pack_ubf_tol = 0.02;
+  p->pack_max_steps = 2000000;
+  p->loading_velocity = 0.1;
+  p->target_stress = 35e6;
+  p->max_strain = 0.5;
+  p->density_scaling = 1;
+  p->strain_increment = 0.0005;
+  p->snapshot_stresses.n = 2;
+  p->snapshot_stresses.v[0] = 5e6;
+  p->snapshot_stresses.v[1] = 35e6;
+  p->breakage.enabled = 0;
+  p->breakage.strength_mode = DEM_STRENGTH_DETERMINISTIC;
+  p->breakage.sigma0 = 90e6;
+  p->breakage.d_ref = 0.7e-3;
+  p->breakage.weibull_m = 3;
+  snprintf(p->breakage.scheme, sizeof p->breakage.scheme, "two_equal");
+  snprintf(p->breakage_scheme, sizeof p->breakage_scheme, "two_equal");
+  p->breakage.check_every = 100;
+  p->breakage.min_diameter = 0.1e-3;
+  p->breakage.fines = DEM_FINES_KEEP;
+  p->breakage.ubf_tol = 0.01;
+  p->breakage.max_cycles = 20000;
+}
+
+long dem_params_count(const dem_params *p)
+{
+  if (p->particle_count > 0) return p->particle_count;
+  double R = 0.5 * p->cell_diameter, d = p->particle_diameter;
+  double vs = DEM_PI * R * R * p->cell_height / (1.0 + p->void_ratio);
+  return lround(vs / (DEM_PI * d * d * d / 6.0));
+}
+
+/* The reasons are worded for the user who wrote the config. */
+static int check_reason(const dem_params *p, char *why, size_t n)
+{
+  double d = p->particle_diameter * (1.0 + p->size_spread);
+  if (d >= p->cell_diameter)
+    return snprintf(why, n, "particles (largest diameter %g m) do not fit in the cell (diameter %g m)", d,
+                    p->cell_diameter),
+           1;
+  if (d >= p->cell_height)
+    return snprintf(why, n, "particles (largest diameter %g m) are not smaller than the pack height %g m", d,
+                    p->cell_height),
+           1;
+  /* Densest sphere packing is 0.7405 (e = 0.35); random packs with walls are looser. */
+  if (p->void_ratio < 0.35)
+    return snprintf(why, n, "void ratio %g is below what any sphere packing reaches (0.35)", p->void_ratio), 1;
+  long N = dem_params_count(p);
+  if (N < 2) return snprintf(why, n, "the cell holds fewer than 2 particles (N = %ld)", N), 1;
+  if (p->particle_count > 0) {
+    double R = 0.5 * p->cell_diameter, dm = p->particle_diameter;
+    double e = DEM_PI * R * R * p->cell_height / (N * DEM_PI * dm * dm * dm / 6.0) - 1.0;
+    if (e < 0.35)
+      return snprintf(why, n, "%ld particles of %g m in the cell give a void ratio %.3g below any packing", N,
+                      dm, e),
+             1;
+  }
+  if (p->pack_loose_void_ratio <= p->void_ratio)
+    return snprintf(why, n, "pack.loose_void_ratio %g must exceed the target void ratio %g",
+                    p->pack_loose_void_ratio, p->void_ratio),
+           1;
+  if (p->breakage.enabled) {
+    if (!dem_frm_scheme_find(p->breakage.scheme))
+      return snprintf(why, n, "unknown breakage scheme '%s' (allowed: %s)", p->breakage.scheme,
+                      dem_frm_scheme_names()),
+             1;
+    if (p->breakage.min_diameter >= p->particle_diameter * (1.0 - p->size_spread))
+      return snprintf(why, n, "breakage.min_diameter %g m is not below the particle diameter: nothing could break",
+                      p->breakage.min_diameter),
+             1;
+  }
+  return 0;
+}
+
+pc_status dem_params_check(pc_ctx *ctx, const dem_params *p)
+{
+  char why[512];
+  if (check_reason(p, why, sizeof why)) return pc_raise(ctx, PC_ERR_INVALID, "%s", why);
+  return PC_OK;
+}
+
+pc_status dem_params_from_config(pc_cfg *cfg, dem_params *p)
+{
+  dem_params_default(p);
+  pc_status s = pc_cfg_resolve(cfg, &dem_schema, "", p);
+  if (strlen(p->breakage_scheme) >= sizeof p->breakage.scheme) {
+    pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "breakage.scheme"), "breakage.scheme", "name too long (allowed: %s)",
+                 dem_frm_scheme_names());
+    return PC_ERR_CONFIG;
+  }
+  snprintf(p->breakage.scheme, sizeof p->breakage.scheme, "%s", p->breakage_scheme);
+  if (s != PC_OK) return s;
+  if (p->breakage.enabled && !dem_frm_scheme_find(p->breakage.scheme)) {
+    pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "breakage.scheme"), "breakage.scheme", "unknown scheme '%s' (allowed: %s)",
+                 p->breakage.scheme, dem_frm_scheme_names());
+    return PC_ERR_CONFIG;
+  }
+  char why[512];
+  if (check_reason(p, why, sizeof why)) {
+    pc_cfg_error(cfg, NULL, "particles", "impossible scene: %s", why);
+    return PC_ERR_CONFIG;
+  }
+  return PC_OK;
+}
+
+pc_status dem_cfg_check(pc_cfg *cfg)
+{
+  dem_params p;
+  return dem_params_from_config(cfg, &p);
+}
