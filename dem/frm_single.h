@@ -54,6 +54,8 @@ typedef struct pc_store pc_store;
 /* Resolve a `kind: single_particle` config into p (diagnostics into cfg);
  * PC_ERR_CONFIG when any problem was found (frm_single_cfg.c). */
 pc_status dem_sp_resolve(pc_cfg *cfg, dem_sp_params *p);
+/* `check` hook (cli/kinds.c): resolves into a scratch struct. */
+pc_status dem_sp_cfg_check(pc_cfg *cfg);
 /* Write the batch under `group`: table "tests" and the fit as attributes. */
 pc_status dem_sp_write(pc_store *st, const char *group, const dem_sp_params *p, const dem_sp_result *res,
                        const dem_weibull_fit *fit);
