@@ -76,4 +76,51 @@ pc_status pc_store_read_text(pc_store *st, const char *path, char **text);
  * ISO 8601), wall time (s), seed, and any extra counters given. */
 pc_status pc_store_write_runinfo(pc_store *st, const char *group, double wall_s, long seed,
                                  const char *status_text);
+
+/* --- Additions for readers (info/export) and run metadata (additive). --- */
+
+/* The start time written by write_runinfo as start_utc: by default the moment
+ * the store was created or opened; a caller that started earlier (config
+ * parsing, a grid's first point) passes its own, in seconds since the Unix
+ * epoch (time(NULL) or clock_gettime(CLOCK_REALTIME)). */
+void pc_store_set_start_time(pc_store *st, double unix_s);
+/* The context the store raises into (the one given at create/open). */
+pc_ctx *pc_store_ctx(const pc_store *st);
+
+typedef enum {
+  PC_STORE_OBJ_NONE = 0, /* no such path */
+  PC_STORE_OBJ_GROUP,
+  PC_STORE_OBJ_DATASET,
+  PC_STORE_OBJ_OTHER     /* named datatype, dangling/external link, ... */
+} pc_store_objtype;
+
+typedef enum {
+  PC_STORE_DT_OTHER = 0,
+  PC_STORE_DT_FLOAT,
+  PC_STORE_DT_INT,
+  PC_STORE_DT_STRING
+} pc_store_dtype;
+
+#define PC_STORE_MAX_RANK 8
+typedef struct {
+  pc_store_objtype type;
+  /* datasets only: */
+  pc_store_dtype dtype;
+  int rank;                         /* 0 = scalar; -1 when rank > PC_STORE_MAX_RANK */
+  size_t dims[PC_STORE_MAX_RANK];
+  int is_table;                     /* 2-D float with a "columns" attribute */
+  int nattrs;                       /* attributes on the object (groups too) */
+} pc_store_objinfo;
+
+/* What is at `path`. A missing path is not an error: info->type is
+ * PC_STORE_OBJ_NONE and the status is PC_OK. */
+pc_status pc_store_stat(pc_store *st, const char *path, pc_store_objinfo *info);
+/* Attribute names of an object, in name order (free with pc_store_free_names). */
+pc_status pc_store_list_attrs(pc_store *st, const char *obj, char ***names, int *n);
+/* Any attribute rendered as one line of text: strings as-is, numbers with
+ * %.10g / %ld, arrays joined with ", " (for `propcond info`). Free *value with
+ * pc_free(ctx, p, strlen(p)+1). PC_ERR_NOT_FOUND if absent. */
+pc_status pc_store_get_attr_text(pc_store *st, const char *obj, const char *name, char **value);
+/* 1-D integer array written by write_longs (*v allocated through ctx, n longs). */
+pc_status pc_store_read_longs(pc_store *st, const char *path, size_t *n, long **v);
 #endif
