@@ -4,8 +4,10 @@
 #include "cli.h"
 
 extern const pc_cli_command pc_cmd_check;
+extern const pc_cli_command pc_cmd_single_particle;
 
 const pc_cli_command *const pc_cli_commands[] = {
     &pc_cmd_check,
+    &pc_cmd_single_particle,
     NULL,
 };

@@ -3,8 +3,10 @@
 #include <string.h>
 
 #include "cli.h"
+#include "frm_single.h"
 
 const pc_cli_kind pc_cli_kinds[] = {
+    {"single_particle", "single-particle crushing tests", dem_sp_cfg_check},
     {NULL, NULL, NULL},
 };
 

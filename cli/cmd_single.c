@@ -1,0 +1,86 @@
+/* cmd_single.c - `propcond single-particle CONFIG -o OUT.h5`: the batch of
+ * single-particle crushing tests of a `kind: single_particle` config, the
+ * Weibull fit of their strengths, written to an HDF5 store (group /single). */
+#include <stdio.h>
+
+#include "cli.h"
+#include "frm_single.h"
+#include "pc_store.h"
+
+typedef struct {
+  pc_cli_common common;
+} single_opts;
+
+static int run_single(pc_cli_env *env, void *vopts)
+{
+  single_opts *o = vopts;
+  pc_cfg *cfg = NULL;
+  int rc = pc_cli_load_config(env, o->common.pos[0], &o->common.set, &cfg);
+  if (rc != PC_EXIT_OK) {
+    pc_cfg_destroy(&cfg);
+    return rc;
+  }
+  dem_sp_params p;
+  if (dem_sp_resolve(cfg, &p) != PC_OK) {
+    pc_cfg_print_diags(cfg, stderr);
+    pc_cfg_destroy(&cfg);
+    return PC_EXIT_USAGE;
+  }
+  env->ctx->interrupt = env->interrupted;
+  dem_sp_result *res = pc_calloc(env->ctx, (size_t)p.n_tests, sizeof *res);
+  if (!res) {
+    pc_cfg_destroy(&cfg);
+    return pc_cli_fail(env, "single-particle");
+  }
+  double t0 = pc_now();
+  dem_weibull_fit fit = {0};
+  rc = PC_EXIT_OK;
+  if (dem_sp_run_batch(env->ctx, &p, res, &fit) != PC_OK) {
+    rc = pc_cli_fail(env, "single-particle");
+    goto out;
+  }
+  double wall = pc_now() - t0;
+  if (!o->common.quiet) {
+    printf("# %ld single-particle tests, d0 %g m: measured strength F_max/d^2\n", p.n_tests, p.diameter);
+    if (fit.n >= 3)
+      printf("m      = %.4g  [%.4g, %.4g] (%g %% CI; input %g)\n"
+             "sigma0 = %.4g MPa  [%.4g, %.4g] (input %g MPa at d_ref %g m)\n",
+             fit.m, fit.m_lo, fit.m_hi, 100 * p.level, p.strength.weibull_m, fit.sigma0 / 1e6,
+             fit.sigma0_lo / 1e6, fit.sigma0_hi / 1e6, p.strength.sigma0 / 1e6, p.strength.d_ref);
+    else
+      printf("strength = %.4g MPa (deterministic)\n", res[0].sigma / 1e6);
+  }
+  if (o->common.output) {
+    pc_store *st = NULL;
+    if (pc_store_create(env->ctx, o->common.output, &st) != PC_OK ||
+        dem_sp_write(st, "/single", &p, res, &fit) != PC_OK ||
+        pc_store_write_text(st, "/single/config", pc_cfg_text(cfg)) != PC_OK ||
+        pc_store_write_runinfo(st, "/single", wall, p.seed, "ok") != PC_OK) {
+      rc = pc_cli_fail(env, "writing the store");
+      pc_store_close(&st);
+      goto out;
+    }
+    if (pc_store_commit(&st) != PC_OK) rc = pc_cli_fail(env, "committing the store");
+  }
+out:
+  pc_free(env->ctx, res, (size_t)p.n_tests * sizeof *res);
+  pc_cfg_destroy(&cfg);
+  return rc;
+}
+
+const pc_cli_command pc_cmd_single_particle = {
+    .name = "single-particle",
+    .summary = "single-particle crushing tests and the Weibull fit of their strengths",
+    .usage = "CONFIG [-o OUT.h5] [--set KEY=VALUE]...",
+    .description = "Runs the batch of diametral-compression tests of a `kind: single_particle` config\n"
+                   "(one sphere between two platens, loaded until F_max/d^2 exceeds its strength),\n"
+                   "fits a two-parameter Weibull distribution to the measured strengths (maximum\n"
+                   "likelihood, profile-likelihood confidence intervals) and prints m and sigma0.\n"
+                   "With -o, writes the tests table and the fit to group /single of an HDF5 store.",
+    .opts = NULL,
+    .nopts = 0,
+    .opts_size = sizeof(single_opts),
+    .min_pos = 1,
+    .max_pos = 1,
+    .run = run_single,
+};
