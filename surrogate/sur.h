@@ -29,4 +29,166 @@ typedef struct sur_model sur_model;
 
 pc_status sur_query(const sur_model *m, const sur_point *p, double stress, sur_answer *out);
 
+/* ===== Additions (additive; the query contract above is unchanged) =====
+ *
+ * Life cycle:  sur_dataset_create -> sur_dataset_add (or _read_store, or
+ * sur_synth_grid) -> sur_fit -> sur_query ... -> sur_save / sur_load ->
+ * sur_model_destroy, sur_dataset_destroy. Form and interpolator variants are
+ * const tables found by name (sur_form_find, sur_interp_find). */
+
+#include <stddef.h>
+#include "pc_store.h"
+
+/* ---- input data: one DEM curve per (point, seed) ---- */
+typedef struct {
+  double diameter;   /* median grain diameter, m */
+  double sigma0;     /* characteristic grain strength at the reference size, Pa */
+  double weibull_m;  /* Weibull modulus, - */
+  long seed;         /* DEM seed (curves that differ only by seed give the scatter floor) */
+  double e0;         /* initial void ratio of the pack, - */
+  int holdout;       /* 1: not used in the fit, only to measure the held-out error */
+} sur_curve_info;
+
+typedef struct sur_dataset sur_dataset;
+
+pc_status sur_dataset_create(pc_ctx *ctx, sur_dataset **out);
+/* NULL and *ds == NULL are no-ops; clears *ds. */
+void sur_dataset_destroy(sur_dataset **ds);
+/* Append one curve of n records. Arrays are COPIED. stress in Pa (>= 0),
+ * void_ratio (> 0) and k_ratio = K/K0 (> 0) are required; strain may be NULL
+ * (then (e0 - e)/(1 + e0) is used). PC_ERR_INVALID on bad values (raised). */
+pc_status sur_dataset_add(sur_dataset *ds, const sur_curve_info *info, size_t n, const double *stress,
+                          const double *void_ratio, const double *strain, const double *k_ratio);
+size_t sur_dataset_ncurves(const sur_dataset *ds);
+/* Curve i: info and borrowed arrays (valid until the dataset is destroyed). */
+pc_status sur_dataset_curve(const sur_dataset *ds, size_t i, sur_curve_info *info, size_t *n,
+                            const double **stress, const double **void_ratio, const double **strain,
+                            const double **k_ratio);
+/* FNV-1a hash of every input and array, in order: stored with a fitted model. */
+unsigned long long sur_dataset_hash(const sur_dataset *ds);
+/* Append every point found under `group` (normally "/points") of a grid store.
+ * Assumed layout (docs/surrogate.md): each child group has attrs diameter (m),
+ * sigma0 (Pa), weibull_m, seed, e0 and a table "records" with columns
+ * stress_platen_MPa, void_ratio, k_over_k0 and optionally strain. A point whose
+ * attr "complete" exists and is 0 is skipped. Points marked with attr
+ * holdout = 1 are held out. */
+pc_status sur_dataset_read_store(sur_dataset *ds, pc_store *st, const char *group);
+
+/* ---- synthetic DEM-like curves (tests, benchmarks) ---- */
+typedef struct {
+  const char *form;          /* form the curves are generated from (NULL: "mcdowell") */
+  int nd, ns, nm, nseeds;    /* axis lengths */
+  const double *diameters;   /* nd values, m */
+  const double *sigma0s;     /* ns values, Pa */
+  const double *ms;          /* nm values, - */
+  size_t nrec;               /* records per curve */
+  double stress_max;         /* last record's stress, Pa (records linear in stress from 0) */
+  double noise_e;            /* std of the noise on ln e, - */
+  double noise_k;            /* std of the noise on ln(K/K0), - */
+  double seed_scatter;       /* relative seed-to-seed scatter of the curve parameters, - */
+  unsigned long long seed;   /* RNG seed */
+  int holdout;               /* value written to every curve's holdout flag */
+} sur_synth_params;
+/* Fill defaults: the 4 x 4 x 3 grid of the brief (d 0.3, 0.42, 0.6, 0.73 mm;
+ * sigma0 30, 60, 90, 150 MPa; m 3; 3 seeds), 60 records to 70 MPa. */
+void sur_synth_defaults(sur_synth_params *p);
+/* The known truth behind the synthetic curves: e0 and the form's parameters
+ * followed by gamma (S0 growth exponent) for a proppant, without seed scatter. */
+pc_status sur_synth_truth(const char *form, double diameter, double sigma0, double m, double *e0,
+                          double *theta, int *np);
+pc_status sur_synth_grid(pc_ctx *ctx, sur_dataset *ds, const sur_synth_params *p);
+
+/* ---- curve forms: e(sigma) / e0 in normalised stress x = sigma / sigma0 ---- */
+#define SUR_MAX_PARAM 6
+typedef struct sur_form sur_form;
+const sur_form *sur_form_find(const char *name); /* NULL if unknown */
+int sur_form_count(void);
+const sur_form *sur_form_at(int i);
+const char *sur_form_name(const sur_form *f);
+int sur_form_nparam(const sur_form *f);           /* e-curve parameters, gamma not included */
+const char *sur_form_param_name(const sur_form *f, int i);
+/* ln(e/e0) of the form at normalised stress x >= 0. */
+double sur_form_ln_ratio(const sur_form *f, const double *theta, double x);
+
+/* Fit of one curve: theta = the form's parameters then gamma (last).
+ * cov is the parameter covariance (JtJ)^-1 scaled by the residual variance,
+ * row-major np x np (gamma's block is separate: gamma is fitted by linear
+ * least squares on the measured e, see docs/surrogate.md). */
+typedef struct {
+  int np;                                   /* form parameters + 1 (gamma) */
+  double theta[SUR_MAX_PARAM + 1];
+  double cov[(SUR_MAX_PARAM + 1) * (SUR_MAX_PARAM + 1)];
+  double s2_e;                              /* residual variance of ln e, - */
+  double s2_k;                              /* residual variance of the S0 law in ln(K/K0), - */
+  int dof_e, dof_k;                         /* degrees of freedom of the two fits */
+  int iterations;
+} sur_curve_fit;
+/* stress Pa, void_ratio, k_ratio (n records); sigma0 Pa normalises stress. */
+pc_status sur_fit_curve(pc_ctx *ctx, const sur_form *form, double e0, double sigma0, size_t n,
+                        const double *stress, const double *void_ratio, const double *k_ratio,
+                        sur_curve_fit *out);
+
+/* ---- interpolators across the grid ---- */
+typedef struct sur_interp_type sur_interp_type;
+const sur_interp_type *sur_interp_find(const char *name); /* "loglin", "logquad", "gp" */
+int sur_interp_count(void);
+const sur_interp_type *sur_interp_at(int i);
+const char *sur_interp_name(const sur_interp_type *t);
+
+/* ---- fitting the model ---- */
+typedef struct {
+  const char *form;      /* form name, or NULL / "auto": every form, chosen by LOO */
+  const char *interp;    /* interpolator name, or NULL / "auto": chosen by LOO */
+  double domain_tol;     /* allowed excursion beyond the grid box, fraction of each
+                            axis span (log span for diameter and sigma0); default 0.02 */
+  int fine_n;            /* tensor-grid nodes per non-degenerate axis; default 41 */
+} sur_fit_params;
+void sur_fit_defaults(sur_fit_params *p);
+
+pc_status sur_fit(pc_ctx *ctx, const sur_dataset *ds, const sur_fit_params *p, sur_model **out);
+/* NULL and *m == NULL are no-ops; clears *m. */
+void sur_model_destroy(sur_model **m);
+
+/* ---- measured error ---- */
+#define SUR_NBANDS 4
+/* Band edges in Pa: [0,10), [10,20), [20,35), [35, inf) MPa. */
+extern const double sur_band_edges[SUR_NBANDS + 1];
+typedef enum { SUR_Q_K = 0, SUR_Q_STRAIN, SUR_Q_E, SUR_NQ } sur_quantity;
+typedef struct {
+  long n;                 /* residuals counted */
+  double rmse[SUR_NQ];    /* root mean square error of K/K0, strain, e (absolute, -) */
+  double max[SUR_NQ];     /* maximum absolute error */
+} sur_err_cell;
+typedef struct {
+  char form[32], interp[32];
+  double score;                       /* LOO RMSE of K/K0 over all bands: the selection score */
+  sur_err_cell loo[SUR_NBANDS];       /* leave-one-grid-point-out (all its seeds) */
+  sur_err_cell hold[SUR_NBANDS];      /* curves held out of the fit (n = 0 if none) */
+  sur_err_cell fit[SUR_NBANDS];       /* in-sample residuals of the final model */
+  int ok;                             /* 0: this candidate could not be fitted */
+} sur_err_row;
+/* Number of (form, interpolator) candidates evaluated and row i of them; the
+ * model's chosen candidate index. Seed scatter (the floor) per band: the RMS
+ * over grid points of the sample standard deviation across seeds. */
+int sur_model_nrows(const sur_model *m);
+const sur_err_row *sur_model_row(const sur_model *m, int i);
+int sur_model_chosen(const sur_model *m);
+const sur_err_cell *sur_model_seed_scatter(const sur_model *m); /* SUR_NBANDS cells */
+/* Domain: box in (diameter m, sigma0 Pa, m) and the largest query stress, Pa. */
+void sur_model_domain(const sur_model *m, double lo[3], double hi[3], double *stress_max);
+unsigned long long sur_model_inputs_hash(const sur_model *m);
+/* Largest |tensor-grid prediction - direct interpolator prediction| of K/K0 met
+ * on a check set at fit time (the cost of precomputing). */
+double sur_model_tensor_error(const sur_model *m);
+/* Error estimate's largest K/K0 1-sigma over the grid box at `stress`, and where
+ * (for --refine): writes up to nmax points, largest first. */
+pc_status sur_model_refine(pc_ctx *ctx, const sur_model *m, double stress, int nmax, sur_point *pts,
+                           double *err, int *nout);
+
+/* ---- persistence ---- */
+/* Write the fitted model under `group` of a store (tables + attrs); reload it.
+ * A loaded model answers bit-identical queries. */
+pc_status sur_save(const sur_model *m, pc_store *st, const char *group);
+pc_status sur_load(pc_ctx *ctx, pc_store *st, const char *group, sur_model **out);
+
 #endif

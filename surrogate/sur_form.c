@@ -1,0 +1,200 @@
+/* sur_form.c - the curve forms (one const table, found by name) and the fit of
+ * one DEM curve: ln(e/e0) against normalised stress by nonlinear least squares,
+ * then the S0 growth exponent gamma by linear least squares (docs/surrogate.md). */
+#include "sur_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+/* log(1 + exp(u)) and the logistic function, without overflow. */
+static double softplus(double u) { return u > 30 ? u + log1p(exp(-u)) : log1p(exp(u)); }
+static double logistic(double u) { return u >= 0 ? 1.0 / (1.0 + exp(-u)) : exp(u) / (1.0 + exp(u)); }
+
+/* McDowell-Bolton normal compression with a smooth yield:
+ * e/e0 = (1 + (x/y)^n)^(-kappa/n): flat below the yield stress y sigma0,
+ * log e - log sigma slope -kappa above it. theta = (ln y, kappa, ln n). */
+static double mcd_ln(const double *th, double x)
+{
+  if (x <= 0) return 0.0;
+  double n = exp(th[2]);
+  return -(th[1] / n) * softplus(n * (log(x) - th[0]));
+}
+
+static void mcd_grad(const double *th, double x, double *g)
+{
+  if (x <= 0) {
+    g[0] = g[1] = g[2] = 0;
+    return;
+  }
+  double n = exp(th[2]), lx = log(x) - th[0], u = n * lx;
+  double L = softplus(u), s = logistic(u);
+  g[0] = th[1] * s;
+  g[1] = -L / n;
+  g[2] = th[1] * L / n - th[1] * s * lx;
+}
+
+static int mcd_starts(size_t n, const double *x, const double *z, double st[][SUR_MAX_PARAM])
+{
+  /* high-stress slope from the last third; yield where the asymptote meets 0 */
+  size_t i0 = (2 * n) / 3, i1 = n - 1;
+  while (i0 < i1 && x[i0] <= 0) i0++;
+  double kap = 0.2, lny = log(x[i1] > 0 ? x[i1] * 0.3 : 0.1);
+  if (i1 > i0 && x[i0] > 0 && x[i1] > x[i0]) {
+    double k = -(z[i1] - z[i0]) / (log(x[i1]) - log(x[i0]));
+    if (k > 0.01) {
+      kap = k;
+      lny = log(x[i1]) + z[i1] / kap;
+    }
+  }
+  const double nn[3] = {1.0, 2.0, 4.0};
+  for (int k = 0; k < 3; k++) {
+    st[k][0] = lny;
+    st[k][1] = kap;
+    st[k][2] = log(nn[k]);
+  }
+  return 3;
+}
+
+/* The same with a linear elastic branch: ln(e/e0) = -a x + McDowell. */
+static double mce_ln(const double *th, double x) { return -th[3] * x + mcd_ln(th, x); }
+static void mce_grad(const double *th, double x, double *g)
+{
+  mcd_grad(th, x, g);
+  g[3] = -x;
+}
+static int mce_starts(size_t n, const double *x, const double *z, double st[][SUR_MAX_PARAM])
+{
+  int k = mcd_starts(n, x, z, st);
+  for (int i = 0; i < k; i++) st[i][3] = 0.0;
+  return k;
+}
+
+static const char *const mcd_names[] = {"ln_yield", "kappa", "ln_n"};
+static const char *const mce_names[] = {"ln_yield", "kappa", "ln_n", "elastic_a"};
+
+static const sur_form forms[] = {
+    {"mcdowell", "e/e0 = (1+(x/y)^n)^(-kappa/n), x = sigma/sigma0", 3, mcd_names, mcd_ln, mcd_grad,
+     mcd_starts},
+    {"mcdowell_elastic", "e/e0 = exp(-a x) (1+(x/y)^n)^(-kappa/n)", 4, mce_names, mce_ln, mce_grad,
+     mce_starts},
+};
+#define NFORMS ((int)(sizeof forms / sizeof forms[0]))
+
+int sur_form_count(void) { return NFORMS; }
+const sur_form *sur_form_at(int i) { return (i >= 0 && i < NFORMS) ? &forms[i] : NULL; }
+const sur_form *sur_form_find(const char *name)
+{
+  if (!name) return NULL;
+  for (int i = 0; i < NFORMS; i++)
+    if (strcmp(forms[i].name, name) == 0) return &forms[i];
+  return NULL;
+}
+const char *sur_form_name(const sur_form *f) { return f->name; }
+int sur_form_nparam(const sur_form *f) { return f->np; }
+const char *sur_form_param_name(const sur_form *f, int i)
+{
+  return (i >= 0 && i < f->np) ? f->pnames[i] : (i == f->np ? "gamma" : NULL);
+}
+double sur_form_ln_ratio(const sur_form *f, const double *theta, double x) { return f->ln_ratio(theta, x); }
+
+typedef struct {
+  const sur_form *f;
+  size_t n;
+  const double *x, *z;
+} curve_data;
+
+static void curve_resid(const double *th, void *ud, double *r, double *J)
+{
+  const curve_data *d = ud;
+  int p = d->f->np;
+  for (size_t i = 0; i < d->n; i++) {
+    r[i] = d->z[i] - d->f->ln_ratio(th, d->x[i]);
+    if (J) {
+      double g[SUR_MAX_PARAM];
+      d->f->grad(th, d->x[i], g);
+      for (int k = 0; k < p; k++) J[i * (size_t)p + (size_t)k] = -g[k];
+    }
+  }
+}
+
+pc_status sur_fit_curve(pc_ctx *ctx, const sur_form *form, double e0, double sigma0, size_t n,
+                        const double *stress, const double *void_ratio, const double *k_ratio,
+                        sur_curve_fit *out)
+{
+  if (!form || !out || !stress || !void_ratio || !k_ratio || !(e0 > 0) || !(sigma0 > 0))
+    return pc_raise(ctx, PC_ERR_INVALID, "sur_fit_curve: missing or invalid argument");
+  int p = form->np;
+  if (n < (size_t)p + 2)
+    return pc_raise(ctx, PC_ERR_INVALID, "sur_fit_curve: %zu records for %d parameters", n, p);
+  memset(out, 0, sizeof *out);
+  double *x = pc_malloc(ctx, 2 * n * sizeof(double));
+  if (!x) return PC_ERR_NOMEM;
+  double *z = x + n;
+  for (size_t i = 0; i < n; i++) {
+    x[i] = stress[i] / sigma0;
+    z[i] = log(void_ratio[i] / e0);
+  }
+  curve_data d = {form, n, x, z};
+  double starts[4][SUR_MAX_PARAM];
+  int ns = form->starts(n, x, z, starts);
+  double best = INFINITY, bth[SUR_MAX_PARAM], bcov[SUR_MAX_PARAM * SUR_MAX_PARAM];
+  int biters = 0;
+  pc_status st = PC_OK;
+  pc_ctx local;
+  pc_ctx_init(&local);
+  local.alloc = ctx->alloc;
+  local.alloc_ud = ctx->alloc_ud;
+  for (int s = 0; s < ns; s++) {
+    double th[SUR_MAX_PARAM], cov[SUR_MAX_PARAM * SUR_MAX_PARAM], cost;
+    int it = 0;
+    memcpy(th, starts[s], sizeof th);
+    /* failed starts are expected (a bad guess); only all failing is an error */
+    if (sur_gsl_nlfit(&local, n, p, curve_resid, &d, th, cov, &cost, &it) != PC_OK) continue;
+    if (cost < best) {
+      best = cost;
+      memcpy(bth, th, sizeof th);
+      memcpy(bcov, cov, sizeof cov);
+      biters = it;
+    }
+  }
+  if (!isfinite(best)) {
+    st = pc_raise(ctx, PC_ERR_NUMERIC, "curve fit (%s) failed from every start: %s", form->name,
+                  local.msg);
+    goto done;
+  }
+  int np1 = p + 1;
+  out->np = np1;
+  out->dof_e = (int)n - p;
+  out->s2_e = best / out->dof_e;
+  out->iterations = biters;
+  for (int k = 0; k < p; k++) {
+    out->theta[k] = bth[k];
+    for (int l = 0; l < p; l++) out->cov[k * np1 + l] = bcov[k * p + l] * out->s2_e;
+  }
+  /* S0/S00 = (e0/e)^gamma: ln(K/K0) - 3u - ln((1+e0)/(1+e)) = 2 gamma u, u = ln(e/e0)
+   * measured; linear least squares through the origin. */
+  double suu = 0, suw = 0;
+  for (size_t i = 0; i < n; i++) {
+    double u = z[i];
+    double w = log(k_ratio[i]) - 3 * u - log((1 + e0) / (1 + void_ratio[i]));
+    suu += u * u;
+    suw += u * w;
+  }
+  double gam = 0, vg = 0, ssk = 0;
+  if (suu > 0) {
+    gam = suw / (2 * suu);
+    for (size_t i = 0; i < n; i++) {
+      double u = z[i];
+      double w = log(k_ratio[i]) - 3 * u - log((1 + e0) / (1 + void_ratio[i]));
+      ssk += (w - 2 * gam * u) * (w - 2 * gam * u);
+    }
+    out->dof_k = (int)n - 1;
+    out->s2_k = ssk / out->dof_k;
+    vg = out->s2_k / (4 * suu);
+  }
+  out->theta[p] = gam;
+  out->cov[p * np1 + p] = vg;
+done:
+  pc_free(ctx, x, 2 * n * sizeof(double));
+  return st;
+}

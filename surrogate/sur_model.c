@@ -1,0 +1,661 @@
+/* sur_model.c - fitting the surrogate across a grid (curve fits, interpolator
+ * choice by measured leave-one-grid-point-out error, held-out and seed-scatter
+ * error per stress band), the precomputed tensor grid, and the query. */
+#include "sur_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+const double sur_band_edges[SUR_NBANDS + 1] = {0.0, 10e6, 20e6, 35e6, INFINITY};
+
+int sur_band_of(double s)
+{
+  int b = 0;
+  while (b < SUR_NBANDS - 1 && s >= sur_band_edges[b + 1]) b++;
+  return b;
+}
+
+void sur_fit_defaults(sur_fit_params *p)
+{
+  memset(p, 0, sizeof *p);
+  p->domain_tol = 0.02;
+  p->fine_n = 41;
+}
+
+pc_status sur_model_alloc(pc_ctx *ctx, sur_model **out)
+{
+  sur_model *m = pc_calloc(ctx, 1, sizeof *m);
+  if (!m) return PC_ERR_NOMEM;
+  m->ctx = ctx;
+  *out = m;
+  return PC_OK;
+}
+
+void sur_model_destroy(sur_model **mp)
+{
+  if (!mp || !*mp) return;
+  sur_model *m = *mp;
+  pc_free(m->ctx, m->node, m->nnodes * (size_t)m->nt * 2 * sizeof(double));
+  pc_free(m->ctx, m, sizeof *m);
+  *mp = NULL;
+}
+
+/* ---------- the curve from targets (e0, theta, gamma) ---------- */
+void sur_eval_targets(const sur_form *f, const double *t, const double *var, double stress,
+                      double sigma0, sur_answer *a)
+{
+  int np = f->np;
+  double e0 = t[0], gam = t[np + 1];
+  double x = stress / sigma0;
+  double lr = f->ln_ratio(t + 1, x);
+  double r = exp(lr), e = e0 * r;
+  double lk = (3 + 2 * gam) * lr + log((1 + e0) / (1 + e));
+  a->void_ratio = e;
+  a->strain = e0 * (1 - r) / (1 + e0);
+  a->k_ratio = exp(lk);
+  if (!var) {
+    a->void_ratio_err = a->strain_err = a->k_ratio_err = 0;
+    return;
+  }
+  /* first-order propagation of the interpolators' variances (independent targets) */
+  double g[SUR_MAX_PARAM];
+  f->grad(t + 1, x, g);
+  double vlr = 0;
+  for (int k = 0; k < np; k++) vlr += g[k] * g[k] * var[1 + k];
+  double ve0 = var[0], vg = var[np + 1];
+  double ve = e * e * (vlr + ve0 / (e0 * e0));
+  double dk_lr = (3 + 2 * gam) - e / (1 + e);
+  double dk_e0 = (1 - r) / ((1 + e0) * (1 + e));
+  double vlk = dk_lr * dk_lr * vlr + dk_e0 * dk_e0 * ve0 + 4 * lr * lr * vg;
+  double ds_lr = -e0 * r / (1 + e0), ds_e0 = (1 - r) / ((1 + e0) * (1 + e0));
+  double vs = ds_lr * ds_lr * vlr + ds_e0 * ds_e0 * ve0;
+  a->void_ratio_err = ve;
+  a->k_ratio_err = a->k_ratio * a->k_ratio * vlk;
+  a->strain_err = vs; /* variances here; sur_query adds the band term and takes the root */
+}
+
+/* ---------- the query ---------- */
+static int in_box(const sur_model *m, const double *t)
+{
+  for (int k = 0; k < 3; k++)
+    if (!(t[k] >= m->q_lo[k] && t[k] <= m->q_hi[k])) return 0; /* NaN fails too */
+  return 1;
+}
+
+pc_status sur_query(const sur_model *m, const sur_point *p, double stress, sur_answer *out)
+{
+  if (!m || !p || !out || !m->node) return PC_ERR_INVALID;
+  if (!(p->diameter > 0) || !(p->sigma0 > 0)) return PC_ERR_OUT_OF_DOMAIN;
+  double t[3] = {log(p->diameter), log(p->sigma0), p->weibull_m};
+  if (!in_box(m, t) || !(stress >= 0 && stress <= m->smax)) return PC_ERR_OUT_OF_DOMAIN;
+  int nt = m->nt;
+  size_t base = 0, stride = 1, off[3];
+  double w[3];
+  for (int k = 0; k < 3; k++) {
+    if (m->nn[k] == 1) {
+      w[k] = 0;
+      off[k] = 0;
+    } else {
+      double u = (t[k] - m->q_lo[k]) * m->hinv[k];
+      int i = (int)u;
+      if (i > m->nn[k] - 2) i = m->nn[k] - 2;
+      if (i < 0) i = 0;
+      w[k] = u - i;
+      base += (size_t)i * stride;
+      off[k] = stride;
+    }
+    stride *= (size_t)m->nn[k];
+  }
+  double v[2 * SUR_MAX_TARGET] = {0};
+  for (int c = 0; c < 8; c++) {
+    double wt = 1;
+    size_t idx = base;
+    for (int k = 0; k < 3; k++) {
+      if (c & (1 << k)) {
+        if (!off[k]) { wt = 0; break; }
+        wt *= w[k];
+        idx += off[k];
+      } else {
+        wt *= 1 - w[k];
+      }
+    }
+    if (wt == 0) continue;
+    const double *nd = m->node + idx * (size_t)nt * 2;
+    for (int j = 0; j < 2 * nt; j++) v[j] += wt * nd[j];
+  }
+  double tv[SUR_MAX_TARGET], vv[SUR_MAX_TARGET];
+  for (int j = 0; j < nt; j++) {
+    tv[j] = v[2 * j];
+    vv[j] = v[2 * j + 1];
+  }
+  sur_eval_targets(m->form, tv, vv, stress, p->sigma0, out);
+  const double *bs = m->band_s[sur_band_of(stress)];
+  out->k_ratio_err = sqrt(out->k_ratio_err + bs[SUR_Q_K] * bs[SUR_Q_K]);
+  out->strain_err = sqrt(out->strain_err + bs[SUR_Q_STRAIN] * bs[SUR_Q_STRAIN]);
+  out->void_ratio_err = sqrt(out->void_ratio_err + bs[SUR_Q_E] * bs[SUR_Q_E]);
+  /* Kozeny-Carman K0 of the point: e0^3 / ((1+e0) 5 (6/d)^2) */
+  double e0 = tv[0], s0 = 6.0 / p->diameter;
+  out->permeability = out->k_ratio * e0 * e0 * e0 / ((1 + e0) * 5.0 * s0 * s0);
+  if (!isfinite(out->k_ratio) || !isfinite(out->strain) || !isfinite(out->void_ratio))
+    return PC_ERR_NUMERIC;
+  return PC_OK;
+}
+
+/* ---------- fitting ---------- */
+typedef struct {
+  size_t nc;           /* curves in the dataset */
+  sur_curve_info *info;
+  double (*tc)[3];     /* transformed coordinates */
+  int *fitted;         /* 1 if used in the fit */
+  int *group;          /* grid-point label of fitted curves (-1 for held out) */
+  size_t nf;           /* fitted curves */
+  size_t *fidx;        /* their indices */
+  int dim, act[3];     /* active axes */
+  double *xf;          /* nc x dim scaled features (all curves) */
+} fit_ws;
+
+static void feat(const sur_model *m, const fit_ws *w, const double *tc, double *x)
+{
+  for (int k = 0; k < w->dim; k++) {
+    int a = w->act[k];
+    x[k] = (tc[a] - m->ax_lo[a]) / (m->ax_hi[a] - m->ax_lo[a]);
+  }
+}
+
+static void cell_add(sur_err_cell *c, const double *err)
+{
+  c->n++;
+  for (int q = 0; q < SUR_NQ; q++) {
+    c->rmse[q] += err[q] * err[q];
+    if (fabs(err[q]) > c->max[q]) c->max[q] = fabs(err[q]);
+  }
+}
+
+static void cells_finish(sur_err_cell *c)
+{
+  for (int b = 0; b < SUR_NBANDS; b++)
+    for (int q = 0; q < SUR_NQ; q++) c[b].rmse[q] = c[b].n ? sqrt(c[b].rmse[q] / (double)c[b].n) : 0;
+}
+
+/* residuals of curve ci against the curve of predicted targets t */
+static void curve_resid(const sur_model *m, const sur_form *f, const sur_dataset *ds, size_t ci,
+                        const double *t, sur_err_cell *cells, double *sse_k, long *nk)
+{
+  sur_curve_info info;
+  size_t n;
+  const double *s, *e, *eps, *k;
+  sur_dataset_curve(ds, ci, &info, &n, &s, &e, &eps, &k);
+  for (size_t i = 0; i < n; i++) {
+    if (s[i] > m->smax) continue;
+    sur_answer a;
+    sur_eval_targets(f, t, NULL, s[i], info.sigma0, &a);
+    double err[SUR_NQ] = {a.k_ratio - k[i], a.strain - eps[i], a.void_ratio - e[i]};
+    cell_add(&cells[sur_band_of(s[i])], err);
+    if (sse_k) {
+      *sse_k += err[0] * err[0];
+      (*nk)++;
+    }
+  }
+}
+
+typedef struct { double s, v[SUR_NQ]; } rec4;
+static int rec_cmp(const void *a, const void *b)
+{
+  double x = ((const rec4 *)a)->s, y = ((const rec4 *)b)->s;
+  return (x > y) - (x < y);
+}
+
+static pc_status seed_scatter(pc_ctx *ctx, sur_model *m, const sur_dataset *ds, const fit_ws *w)
+{
+  memset(m->seed, 0, sizeof m->seed);
+  int ng = 0;
+  for (size_t i = 0; i < w->nf; i++)
+    if (w->group[w->fidx[i]] + 1 > ng) ng = w->group[w->fidx[i]] + 1;
+  pc_status st = PC_OK;
+  for (int g = 0; g < ng && st == PC_OK; g++) {
+    size_t members[64];
+    int nm = 0;
+    for (size_t i = 0; i < w->nf && nm < 64; i++)
+      if (w->group[w->fidx[i]] == g) members[nm++] = w->fidx[i];
+    if (nm < 2) continue;
+    /* sorted copies of each member */
+    rec4 *sorted[64] = {0};
+    size_t ns[64] = {0};
+    for (int a = 0; a < nm && st == PC_OK; a++) {
+      const double *s, *e, *eps, *k;
+      sur_dataset_curve(ds, members[a], NULL, &ns[a], &s, &e, &eps, &k);
+      sorted[a] = pc_malloc(ctx, ns[a] * sizeof(rec4));
+      if (!sorted[a]) { st = PC_ERR_NOMEM; break; }
+      for (size_t i = 0; i < ns[a]; i++) {
+        sorted[a][i].s = s[i];
+        sorted[a][i].v[SUR_Q_K] = k[i];
+        sorted[a][i].v[SUR_Q_STRAIN] = eps[i];
+        sorted[a][i].v[SUR_Q_E] = e[i];
+      }
+      qsort(sorted[a], ns[a], sizeof(rec4), rec_cmp);
+    }
+    for (size_t i = 0; st == PC_OK && i < ns[0]; i++) {
+      double x = sorted[0][i].s;
+      if (x > m->smax) continue;
+      double vals[64][SUR_NQ];
+      int nv = 0;
+      for (int a = 0; a < nm; a++) {
+        int ok = 1;
+        for (int q = 0; q < SUR_NQ && ok; q++) {
+          double sv[1];
+          /* strided access: build on the fly */
+          size_t n = ns[a];
+          size_t lo = 0, hi = n - 1;
+          if (n == 0 || x < sorted[a][0].s || x > sorted[a][n - 1].s) { ok = 0; break; }
+          while (hi - lo > 1) {
+            size_t mid = (lo + hi) / 2;
+            if (sorted[a][mid].s <= x) lo = mid; else hi = mid;
+          }
+          double d = sorted[a][hi].s - sorted[a][lo].s;
+          sv[0] = d > 0 ? sorted[a][lo].v[q] + (sorted[a][hi].v[q] - sorted[a][lo].v[q]) * (x - sorted[a][lo].s) / d
+                        : sorted[a][lo].v[q];
+          vals[nv][q] = sv[0];
+        }
+        if (ok) nv++;
+      }
+      if (nv < 2) continue;
+      double sd[SUR_NQ];
+      for (int q = 0; q < SUR_NQ; q++) {
+        double mu = 0, ss = 0;
+        for (int a = 0; a < nv; a++) mu += vals[a][q];
+        mu /= nv;
+        for (int a = 0; a < nv; a++) ss += (vals[a][q] - mu) * (vals[a][q] - mu);
+        sd[q] = sqrt(ss / (nv - 1));
+      }
+      cell_add(&m->seed[sur_band_of(x)], sd);
+    }
+    for (int a = 0; a < nm; a++) pc_free(ctx, sorted[a], ns[a] * sizeof(rec4));
+  }
+  cells_finish(m->seed);
+  return st;
+}
+
+/* Fit one interpolator per target on the fitted curves. */
+static pc_status fit_targets(pc_ctx *ctx, const sur_interp_type *it, const fit_ws *w, int nt,
+                             const double *T, double *xs, double *ys, void **states)
+{
+  for (int j = 0; j < nt; j++) states[j] = NULL;
+  for (int j = 0; j < nt; j++) {
+    for (size_t i = 0; i < w->nf; i++) {
+      size_t c = w->fidx[i];
+      for (int k = 0; k < w->dim; k++) xs[i * (size_t)w->dim + (size_t)k] = w->xf[c * (size_t)w->dim + (size_t)k];
+      ys[i] = T[c * (size_t)nt + (size_t)j];
+    }
+    pc_status st = it->fit(ctx, w->dim, w->nf, xs, ys, &states[j]);
+    if (st != PC_OK) {
+      for (int k = 0; k < j; k++) it->destroy(ctx, states[k]);
+      return st;
+    }
+  }
+  return PC_OK;
+}
+
+static void predict_targets(const sur_interp_type *it, void *const *states, int nt, const double *x,
+                            double *t, double *v)
+{
+  for (int j = 0; j < nt; j++) it->predict(states[j], x, &t[j], &v[j]);
+}
+
+/* Evaluate candidate (form, interp): LOO, held-out and in-sample errors. */
+static pc_status eval_candidate(pc_ctx *ctx, sur_model *m, const sur_dataset *ds, const fit_ws *w,
+                                const sur_form *f, const sur_interp_type *it, const double *T,
+                                sur_err_row *row)
+{
+  int nt = f->np + 2;
+  size_t nf = w->nf, dx = (size_t)(w->dim > 0 ? w->dim : 1);
+  double *xs = pc_malloc(ctx, nf * dx * sizeof(double));
+  double *ys = pc_malloc(ctx, nf * sizeof(double));
+  double *pred = pc_malloc(ctx, nf * (size_t)nt * sizeof(double));
+  double *col = pc_malloc(ctx, nf * sizeof(double));
+  int *grp = pc_malloc(ctx, nf * sizeof(int));
+  void *states[SUR_MAX_TARGET] = {0};
+  pc_status st = PC_OK;
+  if (!xs || !ys || !pred || !col || !grp) { st = PC_ERR_NOMEM; goto out; }
+  for (size_t i = 0; i < nf; i++) {
+    size_t c = w->fidx[i];
+    grp[i] = w->group[c];
+    for (int k = 0; k < w->dim; k++) xs[i * (size_t)w->dim + (size_t)k] = w->xf[c * (size_t)w->dim + (size_t)k];
+  }
+  for (int j = 0; j < nt; j++) {
+    for (size_t i = 0; i < nf; i++) ys[i] = T[w->fidx[i] * (size_t)nt + (size_t)j];
+    st = sur_interp_loo(ctx, it, w->dim, nf, xs, ys, grp, col);
+    if (st != PC_OK) goto out;
+    for (size_t i = 0; i < nf; i++) pred[i * (size_t)nt + (size_t)j] = col[i];
+  }
+  double sse = 0;
+  long nk = 0;
+  for (size_t i = 0; i < nf; i++) curve_resid(m, f, ds, w->fidx[i], pred + i * (size_t)nt, row->loo, &sse, &nk);
+  row->score = nk ? sqrt(sse / (double)nk) : INFINITY;
+  st = fit_targets(ctx, it, w, nt, T, xs, ys, states);
+  if (st != PC_OK) goto out;
+  for (size_t c = 0; c < w->nc; c++) {
+    double t[SUR_MAX_TARGET], v[SUR_MAX_TARGET];
+    if (w->fitted[c]) {
+      predict_targets(it, states, nt, w->xf + c * (size_t)w->dim, t, v);
+      curve_resid(m, f, ds, c, t, row->fit, NULL, NULL);
+    } else if (in_box(m, w->tc[c])) {
+      predict_targets(it, states, nt, w->xf + c * (size_t)w->dim, t, v);
+      curve_resid(m, f, ds, c, t, row->hold, NULL, NULL);
+    }
+  }
+  cells_finish(row->loo);
+  cells_finish(row->fit);
+  cells_finish(row->hold);
+  row->ok = 1;
+out:
+  for (int j = 0; j < nt; j++)
+    if (states[j]) it->destroy(ctx, states[j]);
+  pc_free(ctx, xs, nf * dx * sizeof(double));
+  pc_free(ctx, ys, nf * sizeof(double));
+  pc_free(ctx, pred, nf * (size_t)nt * sizeof(double));
+  pc_free(ctx, col, nf * sizeof(double));
+  pc_free(ctx, grp, nf * sizeof(int));
+  return st;
+}
+
+/* Curve fits of every curve with form f: T (nc x nt). */
+static pc_status fit_all_curves(pc_ctx *ctx, const sur_dataset *ds, const fit_ws *w, const sur_form *f,
+                                double *T)
+{
+  int nt = f->np + 2;
+  for (size_t c = 0; c < w->nc; c++) {
+    sur_curve_info info;
+    size_t n;
+    const double *s, *e, *k;
+    sur_dataset_curve(ds, c, &info, &n, &s, &e, NULL, &k);
+    sur_curve_fit cf;
+    PC_TRY(sur_fit_curve(ctx, f, info.e0, info.sigma0, n, s, e, k, &cf));
+    T[c * (size_t)nt] = info.e0;
+    for (int j = 0; j < cf.np; j++) T[c * (size_t)nt + 1 + (size_t)j] = cf.theta[j];
+  }
+  return PC_OK;
+}
+
+static pc_status build_tensor(pc_ctx *ctx, sur_model *m, const fit_ws *w, const sur_interp_type *it,
+                              void *const *states, int fine_n)
+{
+  int nt = m->nt;
+  m->nnodes = 1;
+  for (int k = 0; k < 3; k++) {
+    int active = m->ax_hi[k] > m->ax_lo[k];
+    m->nn[k] = active ? fine_n : 1;
+    m->hinv[k] = active ? (fine_n - 1) / (m->q_hi[k] - m->q_lo[k]) : 0;
+    m->nnodes *= (size_t)m->nn[k];
+  }
+  m->node = pc_malloc(ctx, m->nnodes * (size_t)nt * 2 * sizeof(double));
+  if (!m->node) return PC_ERR_NOMEM;
+  for (size_t idx = 0; idx < m->nnodes; idx++) {
+    size_t r = idx;
+    double tc[3], x[3], t[SUR_MAX_TARGET], v[SUR_MAX_TARGET];
+    for (int k = 0; k < 3; k++) {
+      size_t i = r % (size_t)m->nn[k];
+      r /= (size_t)m->nn[k];
+      tc[k] = m->nn[k] == 1 ? m->ax_lo[k] : m->q_lo[k] + (double)i / m->hinv[k];
+    }
+    feat(m, w, tc, x);
+    predict_targets(it, states, nt, x, t, v);
+    for (int j = 0; j < nt; j++) {
+      m->node[idx * (size_t)nt * 2 + 2 * (size_t)j] = t[j];
+      m->node[idx * (size_t)nt * 2 + 2 * (size_t)j + 1] = v[j];
+    }
+  }
+  /* measured cost of precomputing: tensor vs direct at cell centres */
+  double worst = 0;
+  size_t ncell = 1;
+  for (int k = 0; k < 3; k++) ncell *= (size_t)(m->nn[k] > 1 ? m->nn[k] - 1 : 1);
+  for (size_t cidx = 0; cidx < ncell; cidx++) {
+    size_t r = cidx;
+    double tc[3], x[3], t[SUR_MAX_TARGET], v[SUR_MAX_TARGET];
+    for (int k = 0; k < 3; k++) {
+      int nk = m->nn[k] > 1 ? m->nn[k] - 1 : 1;
+      size_t i = r % (size_t)nk;
+      r /= (size_t)nk;
+      tc[k] = m->nn[k] == 1 ? m->ax_lo[k] : m->q_lo[k] + ((double)i + 0.5) / m->hinv[k];
+    }
+    feat(m, w, tc, x);
+    predict_targets(it, states, nt, x, t, v);
+    sur_point p = {exp(tc[0]), exp(tc[1]), tc[2]};
+    for (int s = 1; s <= 4; s++) {
+      double stress = m->smax * s / 4.0;
+      sur_answer a, b;
+      sur_eval_targets(m->form, t, NULL, stress, p.sigma0, &a);
+      if (sur_query(m, &p, stress, &b) != PC_OK) continue;
+      if (fabs(a.k_ratio - b.k_ratio) > worst) worst = fabs(a.k_ratio - b.k_ratio);
+    }
+  }
+  m->tensor_err = worst;
+  return PC_OK;
+}
+
+static void ws_free(pc_ctx *ctx, fit_ws *w)
+{
+  size_t nc = w->nc;
+  pc_free(ctx, w->info, nc * sizeof(sur_curve_info));
+  pc_free(ctx, w->tc, nc * sizeof(double[3]));
+  pc_free(ctx, w->fitted, nc * sizeof(int));
+  pc_free(ctx, w->group, nc * sizeof(int));
+  pc_free(ctx, w->fidx, nc * sizeof(size_t));
+  pc_free(ctx, w->xf, nc * 3 * sizeof(double));
+}
+
+pc_status sur_fit(pc_ctx *ctx, const sur_dataset *ds, const sur_fit_params *pp, sur_model **out)
+{
+  if (!ds || !out) return pc_raise(ctx, PC_ERR_INVALID, "sur_fit: NULL dataset or out");
+  *out = NULL;
+  sur_fit_params p;
+  if (pp) p = *pp; else sur_fit_defaults(&p);
+  if (!(p.domain_tol >= 0)) p.domain_tol = 0.02;
+  if (p.fine_n < 2) p.fine_n = 41;
+  const sur_form *forms[8];
+  int nforms = 0;
+  if (!p.form || strcmp(p.form, "auto") == 0) {
+    for (int i = 0; i < sur_form_count(); i++) forms[nforms++] = sur_form_at(i);
+  } else if ((forms[0] = sur_form_find(p.form))) {
+    nforms = 1;
+  } else {
+    return pc_raise(ctx, PC_ERR_INVALID, "sur_fit: unknown form '%s'", p.form);
+  }
+  const sur_interp_type *its[8];
+  int nits = 0;
+  if (!p.interp || strcmp(p.interp, "auto") == 0) {
+    for (int i = 0; i < sur_interp_count(); i++) its[nits++] = sur_interp_at(i);
+  } else if ((its[0] = sur_interp_find(p.interp))) {
+    nits = 1;
+  } else {
+    return pc_raise(ctx, PC_ERR_INVALID, "sur_fit: unknown interpolator '%s'", p.interp);
+  }
+
+  fit_ws w;
+  memset(&w, 0, sizeof w);
+  w.nc = sur_dataset_ncurves(ds);
+  size_t nc = w.nc;
+  if (nc == 0) return pc_raise(ctx, PC_ERR_INVALID, "sur_fit: empty dataset");
+  sur_model *m = NULL;
+  double *T = NULL;
+  size_t Tsize = 0;
+  pc_status st = sur_model_alloc(ctx, &m);
+  if (st != PC_OK) return st;
+  m->domain_tol = p.domain_tol;
+  m->hash = sur_dataset_hash(ds);
+  w.info = pc_calloc(ctx, nc, sizeof(sur_curve_info));
+  w.tc = pc_calloc(ctx, nc, sizeof(double[3]));
+  w.fitted = pc_calloc(ctx, nc, sizeof(int));
+  w.group = pc_calloc(ctx, nc, sizeof(int));
+  w.fidx = pc_calloc(ctx, nc, sizeof(size_t));
+  w.xf = pc_calloc(ctx, nc * 3, sizeof(double));
+  if (!w.info || !w.tc || !w.fitted || !w.group || !w.fidx || !w.xf) { st = PC_ERR_NOMEM; goto fail; }
+  m->smax = INFINITY;
+  for (int k = 0; k < 3; k++) {
+    m->ax_lo[k] = INFINITY;
+    m->ax_hi[k] = -INFINITY;
+  }
+  int ngroups = 0;
+  for (size_t c = 0; c < nc; c++) {
+    size_t n;
+    const double *s;
+    sur_dataset_curve(ds, c, &w.info[c], &n, &s, NULL, NULL, NULL);
+    w.tc[c][0] = log(w.info[c].diameter);
+    w.tc[c][1] = log(w.info[c].sigma0);
+    w.tc[c][2] = w.info[c].weibull_m;
+    w.group[c] = -1;
+    if (w.info[c].holdout) continue;
+    w.fitted[c] = 1;
+    w.fidx[w.nf++] = c;
+    double smax = 0;
+    for (size_t i = 0; i < n; i++) if (s[i] > smax) smax = s[i];
+    if (smax < m->smax) m->smax = smax;
+    for (int k = 0; k < 3; k++) {
+      if (w.tc[c][k] < m->ax_lo[k]) m->ax_lo[k] = w.tc[c][k];
+      if (w.tc[c][k] > m->ax_hi[k]) m->ax_hi[k] = w.tc[c][k];
+    }
+    for (size_t d = 0; d < c && w.group[c] < 0; d++)
+      if (w.fitted[d] && w.info[d].diameter == w.info[c].diameter && w.info[d].sigma0 == w.info[c].sigma0 &&
+          w.info[d].weibull_m == w.info[c].weibull_m)
+        w.group[c] = w.group[d];
+    if (w.group[c] < 0) w.group[c] = ngroups++;
+  }
+  if (ngroups < 2) { st = pc_raise(ctx, PC_ERR_INVALID, "sur_fit: %d grid point(s) to fit; need 2 or more", ngroups); goto fail; }
+  if (!(m->smax > 0)) { st = pc_raise(ctx, PC_ERR_INVALID, "sur_fit: curves never leave zero stress"); goto fail; }
+  for (int k = 0; k < 3; k++) {
+    double span = m->ax_hi[k] - m->ax_lo[k];
+    if (span > 1e-12 * (1 + fabs(m->ax_lo[k]))) {
+      w.act[w.dim++] = k;
+      m->q_lo[k] = m->ax_lo[k] - p.domain_tol * span;
+      m->q_hi[k] = m->ax_hi[k] + p.domain_tol * span;
+    } else {
+      double tol = 1e-6 * (1 + fabs(m->ax_lo[k]));
+      m->ax_hi[k] = m->ax_lo[k];
+      m->q_lo[k] = m->ax_lo[k] - tol;
+      m->q_hi[k] = m->ax_lo[k] + tol;
+    }
+  }
+  for (size_t c = 0; c < nc; c++) feat(m, &w, w.tc[c], w.xf + c * (size_t)w.dim);
+  st = seed_scatter(ctx, m, ds, &w);
+  if (st != PC_OK) goto fail;
+
+  Tsize = nc * SUR_MAX_TARGET * sizeof(double);
+  T = pc_malloc(ctx, Tsize);
+  if (!T) { st = PC_ERR_NOMEM; goto fail; }
+  m->nrows = 0;
+  m->chosen = -1;
+  for (int fi = 0; fi < nforms; fi++) {
+    pc_ctx trial;
+    pc_ctx_init(&trial);
+    trial.alloc = ctx->alloc;
+    trial.alloc_ud = ctx->alloc_ud;
+    pc_status fs = fit_all_curves(&trial, ds, &w, forms[fi], T);
+    for (int ii = 0; ii < nits && m->nrows < SUR_MAX_ROWS; ii++) {
+      sur_err_row *row = &m->rows[m->nrows++];
+      memset(row, 0, sizeof *row);
+      snprintf(row->form, sizeof row->form, "%s", forms[fi]->name);
+      snprintf(row->interp, sizeof row->interp, "%s", its[ii]->name);
+      row->score = INFINITY;
+      if (fs != PC_OK) continue; /* recorded as ok = 0; the message is in trial */
+      pc_status es = eval_candidate(&trial, m, ds, &w, forms[fi], its[ii], T, row);
+      if (es == PC_ERR_NOMEM) { st = pc_raise(ctx, PC_ERR_NOMEM, "%s", trial.msg); goto fail; }
+      if (es != PC_OK) row->ok = 0;
+      if (row->ok && (m->chosen < 0 || row->score < m->rows[m->chosen].score)) m->chosen = m->nrows - 1;
+    }
+    if (fs == PC_ERR_NOMEM) { st = pc_raise(ctx, PC_ERR_NOMEM, "%s", trial.msg); goto fail; }
+  }
+  if (m->chosen < 0) { st = pc_raise(ctx, PC_ERR_NUMERIC, "sur_fit: no form/interpolator pair could be fitted"); goto fail; }
+  {
+    sur_err_row *row = &m->rows[m->chosen];
+    m->form = sur_form_find(row->form);
+    m->interp = sur_interp_find(row->interp);
+    m->nt = m->form->np + 2;
+    st = fit_all_curves(ctx, ds, &w, m->form, T);
+    if (st != PC_OK) goto fail;
+    size_t nf = w.nf, dx = (size_t)(w.dim > 0 ? w.dim : 1);
+    double *xs = pc_malloc(ctx, nf * dx * sizeof(double));
+    double *ys = pc_malloc(ctx, nf * sizeof(double));
+    void *states[SUR_MAX_TARGET] = {0};
+    if (!xs || !ys) st = PC_ERR_NOMEM;
+    if (st == PC_OK) st = fit_targets(ctx, m->interp, &w, m->nt, T, xs, ys, states);
+    if (st == PC_OK) {
+      /* the error scale of each band: the chosen pair's LOO RMSE; a band with
+       * no LOO residuals takes the largest of the other bands */
+      for (int q = 0; q < SUR_NQ; q++) {
+        double mx = 0;
+        for (int b = 0; b < SUR_NBANDS; b++) if (row->loo[b].rmse[q] > mx) mx = row->loo[b].rmse[q];
+        for (int b = 0; b < SUR_NBANDS; b++) m->band_s[b][q] = row->loo[b].n ? row->loo[b].rmse[q] : mx;
+      }
+      st = build_tensor(ctx, m, &w, m->interp, states, p.fine_n);
+      for (int j = 0; j < m->nt; j++) m->interp->destroy(ctx, states[j]);
+    }
+    pc_free(ctx, xs, nf * dx * sizeof(double));
+    pc_free(ctx, ys, nf * sizeof(double));
+    if (st != PC_OK) goto fail;
+  }
+  pc_free(ctx, T, Tsize);
+  ws_free(ctx, &w);
+  *out = m;
+  return PC_OK;
+fail:
+  pc_free(ctx, T, Tsize);
+  ws_free(ctx, &w);
+  sur_model_destroy(&m);
+  return st;
+}
+
+/* ---------- accessors ---------- */
+int sur_model_nrows(const sur_model *m) { return m ? m->nrows : 0; }
+const sur_err_row *sur_model_row(const sur_model *m, int i) { return (m && i >= 0 && i < m->nrows) ? &m->rows[i] : NULL; }
+int sur_model_chosen(const sur_model *m) { return m ? m->chosen : -1; }
+const sur_err_cell *sur_model_seed_scatter(const sur_model *m) { return m ? m->seed : NULL; }
+unsigned long long sur_model_inputs_hash(const sur_model *m) { return m ? m->hash : 0; }
+double sur_model_tensor_error(const sur_model *m) { return m ? m->tensor_err : NAN; }
+void sur_model_domain(const sur_model *m, double lo[3], double hi[3], double *stress_max)
+{
+  lo[0] = exp(m->q_lo[0]);
+  hi[0] = exp(m->q_hi[0]);
+  lo[1] = exp(m->q_lo[1]);
+  hi[1] = exp(m->q_hi[1]);
+  lo[2] = m->q_lo[2];
+  hi[2] = m->q_hi[2];
+  *stress_max = m->smax;
+}
+
+pc_status sur_model_refine(pc_ctx *ctx, const sur_model *m, double stress, int nmax, sur_point *pts,
+                           double *err, int *nout)
+{
+  if (!m || !pts || !err || !nout || nmax < 1) return pc_raise(ctx, PC_ERR_INVALID, "sur_model_refine: bad arguments");
+  if (!(stress >= 0 && stress <= m->smax))
+    return pc_raise(ctx, PC_ERR_OUT_OF_DOMAIN, "refine: stress %g Pa outside [0, %g]", stress, m->smax);
+  *nout = 0;
+  for (size_t idx = 0; idx < m->nnodes; idx++) {
+    size_t r = idx;
+    double tc[3];
+    for (int k = 0; k < 3; k++) {
+      size_t i = r % (size_t)m->nn[k];
+      r /= (size_t)m->nn[k];
+      tc[k] = m->nn[k] == 1 ? m->ax_lo[k] : m->q_lo[k] + (double)i / m->hinv[k];
+      if (tc[k] < m->ax_lo[k] - 1e-12 || tc[k] > m->ax_hi[k] + 1e-12) goto next; /* inside the grid only */
+    }
+    {
+      sur_point p = {exp(tc[0]), exp(tc[1]), tc[2]};
+      sur_answer a;
+      if (sur_query(m, &p, stress, &a) != PC_OK) continue;
+      double e = a.k_ratio_err;
+      int pos = *nout;
+      while (pos > 0 && err[pos - 1] < e) pos--;
+      if (pos >= nmax) continue;
+      int last = *nout < nmax ? *nout : nmax - 1;
+      for (int j = last; j > pos; j--) {
+        err[j] = err[j - 1];
+        pts[j] = pts[j - 1];
+      }
+      err[pos] = e;
+      pts[pos] = p;
+      if (*nout < nmax) (*nout)++;
+    }
+  next:;
+  }
+  return PC_OK;
+}
