@@ -1,0 +1,182 @@
+/* grid.h - DEM-backed parameter grids (DESIGN.md section 3, docs/grid.md).
+ * A grid config (`kind: grid`) names a base scene file and axes (lists of
+ * values for any scene key), combined as a full product or as a seeded Latin
+ * hypercube. Every point is the base tree with the axis values applied,
+ * validated with the model's schema before anything runs, and keyed by a hash
+ * of its resolved inputs and the model version. The runner runs the points in
+ * worker threads (or, from cli/cmd_grid.c, MPI ranks) and writes each finished
+ * point into one HDF5 store from one thread, resuming where a killed run
+ * stopped. The model is a table of functions (the DEM's is dem_grid_model_dem)
+ * so that the scheduling, hashing and store logic can be tested on a toy. */
+#ifndef DEM_GRID_H
+#define DEM_GRID_H
+#include <stddef.h>
+
+#include "pc_config.h"
+#include "pc_core.h"
+#include "pc_store.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Counters a point's run reports (run metadata of its store group). */
+typedef struct {
+  long seed;        /* seed of the run (from the point's inputs), - */
+  long steps;       /* time steps in all stages, - */
+  long particles;   /* particles at the end, - */
+  long broken;      /* particles replaced by breakage, - */
+  double dt;        /* time step used, s */
+} dem_grid_counters;
+
+/* A model the grid can run: one point = one scene. All functions but `run`
+ * are called from the thread that owns the grid; `run` is called from worker
+ * threads (one point per call, nothing shared between calls except the
+ * read-only params) and may use HDF5 only through its own store `st` (HDF5
+ * as Debian ships it is built thread-safe: calls are serialised inside the
+ * library, so different files in different threads are safe). */
+typedef struct {
+  const char *kind;            /* `kind:` of the base scene ("dem") */
+  const char *version;         /* model version: part of every point's hash */
+  const pc_schema *schema;     /* keys an axis may name */
+  size_t params_size;          /* bytes of the resolved parameter struct */
+  /* Resolve a point's config into params (diagnostics go into cfg; returns
+   * PC_ERR_CONFIG when any was added). */
+  pc_status (*resolve)(pc_cfg *cfg, void *params);
+  /* Seed of a resolved point (run metadata). */
+  long (*seed)(const void *params);
+  /* Run one point and write its results under `group` of `st` (a store of its
+   * own, created for this point). On failure keeps what was recorded and
+   * returns the status with the message in ctx. Must stop soon, returning
+   * PC_ERR_INTERRUPTED, once pc_ctx_interrupted(ctx). */
+  pc_status (*run)(pc_ctx *ctx, const void *params, pc_store *st, const char *group,
+                   const char *cfg_text, dem_grid_counters *counters);
+  /* Records table of a point (relative to its group) and its columns for the
+   * summary: K/K0 against stress. */
+  const char *records;
+  const char *stress_column;
+  const char *perm_column;
+} dem_grid_model;
+
+/* The DEM oedometer (dem/grid_dem.c). */
+extern const dem_grid_model dem_grid_model_dem;
+/* Version of what the DEM computes, hashed into every point: bump it when a
+ * change of the engine changes results (not for refactors, docs or speed-ups),
+ * so cached points stay valid across commits that do not change physics. */
+#define DEM_MODEL_VERSION "dem-1"
+
+/* The grid's own keys (kind: grid). */
+extern const pc_schema dem_grid_schema;
+
+typedef struct dem_grid dem_grid;
+
+#define DEM_GRID_MAX_AXES 16
+#define DEM_GRID_MAX_STRESSES 8
+
+/* One point of a grid (owned by the grid; valid until dem_grid_destroy). */
+typedef struct {
+  int index;                    /* position in grid order, 0-based */
+  unsigned long long hash;      /* of model kind+version and the point's YAML */
+  char name[17];                /* hash as 16 hex digits: the store group /points/<name> */
+  const char *yaml;             /* the point tree (pc_cfg_to_yaml) */
+  const void *params;           /* resolved parameters (model->params_size bytes) */
+  const char *value[DEM_GRID_MAX_AXES]; /* axis values as config text */
+  double si[DEM_GRID_MAX_AXES]; /* the same in SI (NAN when not a number) */
+  int valid;                    /* 1 when the point resolved without problems */
+} dem_grid_point;
+
+/* Build every point of the grid config `cfg` (loaded by the caller) with
+ * `model`: reads the base scene (path relative to cfg's file), applies
+ * `nset` "key=value" overrides to it (every point), builds and validates all
+ * points. Every problem becomes a diagnostic of cfg (all at once, not just the
+ * first); returns PC_ERR_CONFIG then, and *out is still set when it could be
+ * built (destroy it). PC_ERR_NOMEM and PC_ERR_IO are raised into ctx. */
+pc_status dem_grid_create(pc_ctx *ctx, pc_cfg *cfg, const dem_grid_model *model,
+                          const char *const *set, int nset, dem_grid **out);
+void dem_grid_destroy(dem_grid **g);
+
+int dem_grid_npoints(const dem_grid *g);
+const dem_grid_point *dem_grid_point_at(const dem_grid *g, int i);
+int dem_grid_naxes(const dem_grid *g);
+const char *dem_grid_axis_key(const dem_grid *g, int a);
+const char *dem_grid_axis_unit(const dem_grid *g, int a); /* SI unit or "" */
+const dem_grid_model *dem_grid_model_of(const dem_grid *g);
+/* Stresses (Pa) at which the summary reports K/K0. */
+int dem_grid_nstresses(const dem_grid *g);
+double dem_grid_stress(const dem_grid *g, int i);
+const char *dem_grid_text(const dem_grid *g);      /* the grid file's text */
+const char *dem_grid_base_text(const dem_grid *g); /* the base file's text */
+
+/* `check` hook (cli/kinds.c): builds and validates every point of a grid
+ * config with the DEM model, adding diagnostics to cfg. */
+pc_status dem_grid_cfg_check(pc_cfg *cfg);
+
+/* ---- one point's run (any thread, any MPI rank) -------------------------- */
+
+/* What a point's run gives back to the writer (plain data: MPI sends it as bytes). */
+typedef struct {
+  int point;                  /* grid index */
+  pc_status status;           /* PC_OK, the failure, or PC_ERR_INTERRUPTED (not recorded) */
+  char message[PC_MSG_MAX];   /* failure message */
+  double wall_s;              /* wall time of the run, s */
+  dem_grid_counters counters;
+  int has_file;               /* 1 when tmp_path holds the point's store */
+  int worker;                 /* thread or rank that ran it (not stored: results do not depend on it) */
+  double start_unix;          /* start of the run, s since the epoch */
+} dem_grid_result;
+
+/* Run point i into a new store at tmp_path (group "/point"), filling *res.
+ * `interrupt` (may be NULL) is watched by the model. Never raises: problems
+ * are in res. Thread safe for different points and paths. */
+void dem_grid_run_point(const dem_grid *g, int i, const char *tmp_path, volatile int *interrupt,
+                        dem_grid_result *res);
+
+/* ---- the store (one writer) -------------------------------------------- */
+
+typedef struct dem_grid_writer dem_grid_writer;
+
+/* Open (create if absent) the grid store at path, drop half-written points
+ * (no `complete` attribute), and find the points already present. With
+ * `force`, every point of this grid is dropped and rerun. */
+pc_status dem_grid_writer_open(pc_ctx *ctx, const dem_grid *g, const char *path, int force,
+                               dem_grid_writer **out);
+/* 1 when point i is in the store (complete or failed) and need not run. */
+int dem_grid_writer_has(const dem_grid_writer *w, int i);
+/* Write the result of a point (copying its store from res->has_file ?
+ * tmp_path), then its `complete` attribute, the index, and flush. */
+pc_status dem_grid_writer_put(dem_grid_writer *w, const dem_grid_result *res, const char *tmp_path);
+/* Print the summary table (K/K0 at the grid's stresses, wall time, status). */
+void dem_grid_writer_summary(dem_grid_writer *w, FILE *out);
+/* Counts of points complete / failed in the store. */
+void dem_grid_writer_counts(const dem_grid_writer *w, int *complete, int *failed);
+/* Close the store (NULL is a no-op). */
+void dem_grid_writer_close(dem_grid_writer **w);
+
+/* Print the summary table of a grid store (for `propcond info`): reads /index. */
+pc_status dem_grid_print_store(pc_store *st, FILE *out);
+
+/* ---- the threaded runner -------------------------------------------------- */
+
+typedef struct {
+  int jobs;                  /* worker threads (>= 1) */
+  int force;                 /* rerun every point */
+  int quiet;                 /* no progress line */
+  volatile int *interrupt;   /* stop handing out points when set (may be NULL) */
+  const char *tmp_dir;       /* where points run their own stores; NULL: "<store>.tmp" */
+} dem_grid_run_opts;
+
+/* Run the missing points of g into the store at path with opts->jobs worker
+ * threads, writing each finished point from the calling thread. Returns PC_OK
+ * when every point is in the store (failed points included: they are
+ * results), PC_ERR_INTERRUPTED when stopped, or a store failure. *nfailed
+ * (may be NULL) gets the number of failed points. */
+pc_status dem_grid_run(pc_ctx *ctx, const dem_grid *g, const char *path,
+                       const dem_grid_run_opts *opts, int *nfailed);
+
+/* Temporary-store path of point i under dir (buffer of cap bytes). */
+void dem_grid_tmp_path(const dem_grid *g, int i, const char *dir, int worker, char *buf, size_t cap);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,671 @@
+/* grid_run.c - running a grid: one point into a store of its own (any thread
+ * or MPI rank), the one writer that copies finished points into the grid's
+ * store with their inputs, metadata and the /index table (resume, cache,
+ * half-written points), and the pthread runner with progress and interrupt. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "grid.h"
+
+/* ---- one point ------------------------------------------------------------- */
+
+static void unlink_quiet(const char *path)
+{
+  if (unlink(path) != 0 && errno != ENOENT) { /* nothing to do: a later create truncates */
+  }
+}
+
+void dem_grid_run_point(const dem_grid *g, int i, const char *tmp_path, volatile int *interrupt,
+                        dem_grid_result *res)
+{
+  const dem_grid_model *m = dem_grid_model_of(g);
+  const dem_grid_point *pt = dem_grid_point_at(g, i);
+  memset(res, 0, sizeof *res);
+  res->point = i;
+  res->start_unix = (double)time(NULL);
+  res->counters.seed = m->seed ? m->seed(pt->params) : 0;
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  ctx.verbosity = PC_LOG_ERROR;
+  ctx.interrupt = interrupt;
+  char partial[2100];
+  snprintf(partial, sizeof partial, "%s.partial", tmp_path);
+  unlink_quiet(tmp_path);
+  pc_store *st = NULL;
+  double t0 = pc_now();
+  pc_status s = pc_store_create(&ctx, tmp_path, &st);
+  if (s == PC_OK) {
+    s = m->run(&ctx, pt->params, st, "/point", pt->yaml, &res->counters);
+    res->wall_s = pc_now() - t0;
+    if (s == PC_ERR_INTERRUPTED || (s != PC_OK && pc_ctx_interrupted(&ctx))) {
+      s = PC_ERR_INTERRUPTED;
+      pc_store_close(&st);
+      unlink_quiet(partial);
+    } else {
+      /* failed runs keep what they recorded: commit them too */
+      char keep[PC_MSG_MAX];
+      snprintf(keep, sizeof keep, "%s", ctx.msg);
+      pc_status sc = pc_store_commit(&st);
+      if (sc == PC_OK) res->has_file = 1;
+      else if (s == PC_OK) {
+        s = sc;
+        snprintf(keep, sizeof keep, "%s", ctx.msg);
+      }
+      snprintf(ctx.msg, sizeof ctx.msg, "%s", keep);
+    }
+  } else {
+    res->wall_s = pc_now() - t0;
+  }
+  res->status = s;
+  if (s != PC_OK)
+    snprintf(res->message, sizeof res->message, "%s", ctx.msg[0] ? ctx.msg : pc_status_str(s));
+}
+
+/* ---- the writer ---------------------------------------------------------------- */
+
+/* Copy at most cap-1 bytes (messages are cut for the summary table). */
+static void copy_trunc(char *dst, size_t cap, const char *src)
+{
+  size_t n = strlen(src);
+  if (n >= cap) n = cap - 1;
+  memcpy(dst, src, n);
+  dst[n] = '\0';
+}
+
+enum { ST_MISSING = 0, ST_COMPLETE = 1, ST_FAILED = 2 };
+
+struct dem_grid_writer {
+  pc_ctx *ctx;
+  const dem_grid *g;
+  pc_store *st;
+  int n;
+  int *state;
+  double *wall;   /* s */
+  long *steps;
+  double *kk0;    /* n x nstresses */
+  char (*msg)[96];
+};
+
+/* K/K0 at the grid's stresses from a point's records (NAN where not reached). */
+static void point_kk0(dem_grid_writer *w, const char *group, double *out)
+{
+  const dem_grid *g = w->g;
+  const dem_grid_model *m = dem_grid_model_of(g);
+  for (int k = 0; k < dem_grid_nstresses(g); k++) out[k] = NAN;
+  if (!m->records) return;
+  char path[256];
+  snprintf(path, sizeof path, "%s/%s", group, m->records);
+  if (!pc_store_exists(w->st, path)) return;
+  size_t nr = 0;
+  int nc = 0;
+  double *d = NULL;
+  char **cols = NULL, **units = NULL;
+  pc_ctx *ctx = w->ctx;
+  if (pc_store_read_table(w->st, path, &nr, &nc, &d, &cols, &units) != PC_OK) {
+    pc_ctx_clear(ctx);
+    return;
+  }
+  int cs = -1, ck = -1;
+  for (int c = 0; c < nc; c++) {
+    if (strcmp(cols[c], m->stress_column) == 0) cs = c;
+    if (strcmp(cols[c], m->perm_column) == 0) ck = c;
+  }
+  if (cs >= 0 && ck >= 0 && nr > 0) {
+    double k0 = d[ck];
+    for (int k = 0; k < dem_grid_nstresses(g); k++) {
+      double s = dem_grid_stress(g, k);
+      /* first crossing of s, linear in between */
+      for (size_t r = 1; r < nr; r++) {
+        double s0 = d[(r - 1) * nc + cs], s1 = d[r * nc + cs];
+        if (s0 <= s && s1 >= s && s1 > s0 && k0 > 0) {
+          double t = (s - s0) / (s1 - s0);
+          out[k] = ((1 - t) * d[(r - 1) * nc + ck] + t * d[r * nc + ck]) / k0;
+          break;
+        }
+      }
+    }
+  }
+  pc_free(ctx, d, nr * (size_t)nc * sizeof(double));
+  pc_store_free_names(w->st, cols, nc);
+  if (units) pc_store_free_names(w->st, units, nc);
+}
+
+static pc_status write_index(dem_grid_writer *w)
+{
+  const dem_grid *g = w->g;
+  int na = dem_grid_naxes(g), ns = dem_grid_nstresses(g);
+  int nc = 1 + na + 3 + ns;
+  pc_ctx *ctx = w->ctx;
+  char **names = pc_calloc(ctx, (size_t)nc, sizeof(char *));
+  const char **units = pc_calloc(ctx, (size_t)nc, sizeof(char *));
+  double *d = pc_calloc(ctx, (size_t)w->n * (size_t)nc, sizeof(double));
+  char *hashes = pc_calloc(ctx, (size_t)w->n + 1, 17);
+  pc_status s = PC_OK;
+  if (!names || !units || !d || !hashes) {
+    s = PC_ERR_NOMEM;
+    goto out;
+  }
+  int c = 0;
+  names[c] = pc_strdup(ctx, "point");
+  units[c++] = "";
+  for (int a = 0; a < na; a++) {
+    names[c] = pc_strdup(ctx, dem_grid_axis_key(g, a));
+    units[c++] = dem_grid_axis_unit(g, a);
+  }
+  names[c] = pc_strdup(ctx, "status");
+  units[c++] = "1 complete, -1 failed, 0 missing";
+  names[c] = pc_strdup(ctx, "wall_time");
+  units[c++] = "s";
+  names[c] = pc_strdup(ctx, "steps");
+  units[c++] = "";
+  for (int k = 0; k < ns; k++) {
+    char buf[64];
+    snprintf(buf, sizeof buf, "K/K0 at %g MPa", dem_grid_stress(g, k) / 1e6);
+    names[c] = pc_strdup(ctx, buf);
+    units[c++] = "";
+  }
+  for (int i = 0; i < nc; i++)
+    if (!names[i]) {
+      s = PC_ERR_NOMEM;
+      goto out;
+    }
+  size_t hl = 0;
+  for (int i = 0; i < w->n; i++) {
+    double *row = d + (size_t)i * (size_t)nc;
+    const dem_grid_point *pt = dem_grid_point_at(g, i);
+    c = 0;
+    row[c++] = i;
+    for (int a = 0; a < na; a++) row[c++] = pt->si[a];
+    row[c++] = w->state[i] == ST_COMPLETE ? 1 : w->state[i] == ST_FAILED ? -1 : 0;
+    row[c++] = w->state[i] ? w->wall[i] : NAN;
+    row[c++] = w->state[i] ? (double)w->steps[i] : NAN;
+    for (int k = 0; k < ns; k++) row[c++] = w->kk0[(size_t)i * (size_t)ns + (size_t)k];
+    memcpy(hashes + hl, pt->name, 16);
+    hl += 16;
+    hashes[hl++] = '\n';
+  }
+  hashes[hl] = '\0';
+  s = pc_store_write_table(w->st, "/index", nc, (const char *const *)names, units, (size_t)w->n, d);
+  if (s == PC_OK) s = pc_store_attr_str(w->st, "/index", "rows", "one per grid point, in grid order");
+  if (s == PC_OK) {
+    if (pc_store_exists(w->st, "/index_points")) s = pc_store_unlink(w->st, "/index_points");
+    if (s == PC_OK) s = pc_store_write_text(w->st, "/index_points", hashes);
+  }
+out:
+  if (names)
+    for (int i = 0; i < nc; i++)
+      if (names[i]) pc_free(ctx, names[i], strlen(names[i]) + 1);
+  pc_free(ctx, names, (size_t)nc * sizeof(char *));
+  pc_free(ctx, units, (size_t)nc * sizeof(char *));
+  pc_free(ctx, d, (size_t)w->n * (size_t)nc * sizeof(double));
+  pc_free(ctx, hashes, ((size_t)w->n + 1) * 17);
+  return s;
+}
+
+static int find_point(const dem_grid *g, const char *name)
+{
+  for (int i = 0; i < dem_grid_npoints(g); i++)
+    if (strcmp(dem_grid_point_at(g, i)->name, name) == 0) return i;
+  return -1;
+}
+
+static pc_status replace_text(pc_store *st, const char *path, const char *text)
+{
+  if (pc_store_exists(st, path)) PC_TRY(pc_store_unlink(st, path));
+  return pc_store_write_text(st, path, text);
+}
+
+static void writer_free(dem_grid_writer *w)
+{
+  pc_ctx *ctx = w->ctx;
+  size_t n = (size_t)w->n;
+  pc_free(ctx, w->state, n * sizeof(int));
+  pc_free(ctx, w->wall, n * sizeof(double));
+  pc_free(ctx, w->steps, n * sizeof(long));
+  pc_free(ctx, w->kk0, n * (size_t)(dem_grid_nstresses(w->g) + 1) * sizeof(double));
+  pc_free(ctx, w->msg, n * sizeof *w->msg);
+  pc_free(ctx, w, sizeof *w);
+}
+
+pc_status dem_grid_writer_open(pc_ctx *ctx, const dem_grid *g, const char *path, int force,
+                               dem_grid_writer **out)
+{
+  *out = NULL;
+  dem_grid_writer *w = pc_calloc(ctx, 1, sizeof *w);
+  if (!w) return PC_ERR_NOMEM;
+  w->ctx = ctx;
+  w->g = g;
+  w->n = dem_grid_npoints(g);
+  size_t n = (size_t)w->n;
+  w->state = pc_calloc(ctx, n, sizeof(int));
+  w->wall = pc_calloc(ctx, n, sizeof(double));
+  w->steps = pc_calloc(ctx, n, sizeof(long));
+  w->kk0 = pc_calloc(ctx, n * (size_t)(dem_grid_nstresses(g) + 1), sizeof(double));
+  w->msg = pc_calloc(ctx, n, sizeof *w->msg);
+  if (!w->state || !w->wall || !w->steps || !w->kk0 || !w->msg) {
+    writer_free(w);
+    return PC_ERR_NOMEM;
+  }
+  for (size_t i = 0; i < n * (size_t)dem_grid_nstresses(g); i++) w->kk0[i] = NAN;
+  pc_status s = pc_store_open(ctx, path, PC_STORE_APPEND, &w->st);
+  if (s != PC_OK) {
+    writer_free(w);
+    return s;
+  }
+  char *kind = NULL;
+  if (pc_store_get_attr_str(w->st, "/", "pc_kind", &kind) == PC_OK) {
+    int ours = strcmp(kind, "grid") == 0;
+    pc_free(ctx, kind, strlen(kind) + 1);
+    if (!ours) {
+      dem_grid_writer_close(&w);
+      return pc_raise(ctx, PC_ERR_FORMAT, "%s is a propcond store but not a grid's: choose another -o", path);
+    }
+  }
+  pc_ctx_clear(ctx);
+  s = pc_store_attr_str(w->st, "/", "pc_kind", "grid");
+  if (s == PC_OK) s = pc_store_attr_str(w->st, "/", "pc_main_table", "/index");
+  if (s == PC_OK) s = pc_store_attr_str(w->st, "/", "grid_model", dem_grid_model_of(g)->kind);
+  if (s == PC_OK) s = pc_store_attr_str(w->st, "/", "grid_model_version", dem_grid_model_of(g)->version);
+  if (s == PC_OK) s = pc_store_group(w->st, "/grid");
+  if (s == PC_OK) s = replace_text(w->st, "/grid/config", dem_grid_text(g));
+  if (s == PC_OK) s = replace_text(w->st, "/grid/base", dem_grid_base_text(g));
+  if (s == PC_OK) s = pc_store_group(w->st, "/points");
+  char **names = NULL;
+  int nn = 0;
+  if (s == PC_OK) s = pc_store_list(w->st, "/points", &names, &nn);
+  for (int k = 0; k < nn && s == PC_OK; k++) {
+    char grp[64];
+    snprintf(grp, sizeof grp, "/points/%s", names[k]);
+    long complete = 0;
+    if (pc_store_get_attr_long(w->st, grp, "complete", &complete) != PC_OK || complete != 1) {
+      pc_ctx_clear(ctx);
+      pc_log(ctx, PC_LOG_WARN, "removing half-written point %s (no 'complete' attribute): it runs again",
+             names[k]);
+      s = pc_store_unlink(w->st, grp);
+      continue;
+    }
+    int i = find_point(g, names[k]);
+    if (i < 0) continue; /* another grid's (or an earlier axis value's) point: kept as a cache */
+    if (force) {
+      s = pc_store_unlink(w->st, grp);
+      continue;
+    }
+    char *stat = NULL;
+    int failed = 0;
+    if (pc_store_get_attr_str(w->st, grp, "status", &stat) == PC_OK) {
+      failed = strcmp(stat, "complete") != 0;
+      pc_free(ctx, stat, strlen(stat) + 1);
+    }
+    char *m = NULL;
+    if (failed && pc_store_get_attr_str(w->st, grp, "message", &m) == PC_OK) {
+      copy_trunc(w->msg[i], sizeof w->msg[i], m);
+      pc_free(ctx, m, strlen(m) + 1);
+    }
+    pc_ctx_clear(ctx);
+    w->state[i] = failed ? ST_FAILED : ST_COMPLETE;
+    if (pc_store_get_attr_double(w->st, grp, "wall_time_s", &w->wall[i]) != PC_OK) w->wall[i] = NAN;
+    if (pc_store_get_attr_long(w->st, grp, "steps", &w->steps[i]) != PC_OK) w->steps[i] = 0;
+    pc_ctx_clear(ctx);
+    point_kk0(w, grp, w->kk0 + (size_t)i * (size_t)dem_grid_nstresses(g));
+  }
+  if (names) pc_store_free_names(w->st, names, nn);
+  if (s == PC_OK) s = write_index(w);
+  if (s == PC_OK) s = pc_store_flush(w->st);
+  if (s != PC_OK) {
+    dem_grid_writer_close(&w);
+    return s;
+  }
+  *out = w;
+  return PC_OK;
+}
+
+int dem_grid_writer_has(const dem_grid_writer *w, int i) { return w->state[i] != ST_MISSING; }
+
+void dem_grid_writer_counts(const dem_grid_writer *w, int *complete, int *failed)
+{
+  int c = 0, f = 0;
+  for (int i = 0; i < w->n; i++) {
+    c += w->state[i] == ST_COMPLETE;
+    f += w->state[i] == ST_FAILED;
+  }
+  if (complete) *complete = c;
+  if (failed) *failed = f;
+}
+
+pc_status dem_grid_writer_put(dem_grid_writer *w, const dem_grid_result *res, const char *tmp_path)
+{
+  const dem_grid *g = w->g;
+  const dem_grid_model *m = dem_grid_model_of(g);
+  int i = res->point;
+  const dem_grid_point *pt = dem_grid_point_at(g, i);
+  pc_store *st = w->st;
+  pc_ctx *ctx = w->ctx;
+  char grp[64];
+  snprintf(grp, sizeof grp, "/points/%s", pt->name);
+  if (pc_store_exists(st, grp)) PC_TRY(pc_store_unlink(st, grp));
+  pc_status s = PC_OK;
+  int copied = 0;
+  if (res->has_file) {
+    pc_ctx tctx;
+    pc_ctx_init(&tctx);
+    pc_store *src = NULL;
+    if (pc_store_open(&tctx, tmp_path, PC_STORE_READ, &src) == PC_OK &&
+        pc_store_exists(src, "/point")) {
+      s = pc_store_copy(st, grp, src, "/point");
+      copied = s == PC_OK;
+    } else {
+      pc_log(ctx, PC_LOG_WARN, "point %s: its run's store %s cannot be read (%s): recorded without records",
+             pt->name, tmp_path, tctx.msg);
+    }
+    pc_store_close(&src);
+    if (s != PC_OK) return s;
+  }
+  if (!copied) PC_TRY(pc_store_group(st, grp));
+  int ok = res->status == PC_OK;
+  pc_store_set_start_time(st, res->start_unix);
+  PC_TRY(pc_store_write_runinfo(st, grp, res->wall_s, res->counters.seed, ok ? "complete" : "failed"));
+  PC_TRY(pc_store_attr_str(st, grp, "message", ok ? "" : res->message));
+  PC_TRY(pc_store_attr_str(st, grp, "status_code", pc_status_name(res->status)));
+  PC_TRY(pc_store_attr_long(st, grp, "grid_point", i));
+  PC_TRY(pc_store_attr_str(st, grp, "hash", pt->name));
+  PC_TRY(pc_store_attr_str(st, grp, "model", m->kind));
+  PC_TRY(pc_store_attr_str(st, grp, "model_version", m->version));
+  PC_TRY(pc_store_attr_long(st, grp, "steps", res->counters.steps));
+  PC_TRY(pc_store_attr_long(st, grp, "particles", res->counters.particles));
+  PC_TRY(pc_store_attr_long(st, grp, "broken", res->counters.broken));
+  PC_TRY(pc_store_attr_double(st, grp, "dt", res->counters.dt));
+  for (int a = 0; a < dem_grid_naxes(g); a++) {
+    char name[200];
+    snprintf(name, sizeof name, "axis.%s", dem_grid_axis_key(g, a));
+    PC_TRY(pc_store_attr_str(st, grp, name, pt->value[a]));
+    snprintf(name, sizeof name, "axis.%s.si", dem_grid_axis_key(g, a));
+    PC_TRY(pc_store_attr_double(st, grp, name, pt->si[a]));
+  }
+  char cpath[96];
+  snprintf(cpath, sizeof cpath, "%s/config", grp);
+  PC_TRY(replace_text(st, cpath, pt->yaml));
+  /* written last: a point without it is half-written and runs again */
+  PC_TRY(pc_store_attr_long(st, grp, "complete", 1));
+  w->state[i] = ok ? ST_COMPLETE : ST_FAILED;
+  w->wall[i] = res->wall_s;
+  w->steps[i] = res->counters.steps;
+  copy_trunc(w->msg[i], sizeof w->msg[i], ok ? "" : res->message);
+  point_kk0(w, grp, w->kk0 + (size_t)i * (size_t)dem_grid_nstresses(g));
+  PC_TRY(write_index(w));
+  s = pc_store_flush(st);
+  if (s == PC_OK && res->has_file) unlink_quiet(tmp_path);
+  (void)ctx;
+  return s;
+}
+
+void dem_grid_writer_summary(dem_grid_writer *w, FILE *out)
+{
+  const dem_grid *g = w->g;
+  int na = dem_grid_naxes(g), ns = dem_grid_nstresses(g);
+  fprintf(out, "%-5s %-16s", "point", "hash");
+  for (int a = 0; a < na; a++) fprintf(out, " %18s", dem_grid_axis_key(g, a));
+  for (int k = 0; k < ns; k++) {
+    char buf[32];
+    snprintf(buf, sizeof buf, "K/K0@%gMPa", dem_grid_stress(g, k) / 1e6);
+    fprintf(out, " %12s", buf);
+  }
+  fprintf(out, " %9s  %s\n", "wall_s", "status");
+  for (int i = 0; i < w->n; i++) {
+    const dem_grid_point *pt = dem_grid_point_at(g, i);
+    fprintf(out, "%-5d %-16s", i + 1, pt->name);
+    for (int a = 0; a < na; a++) fprintf(out, " %18s", pt->value[a]);
+    for (int k = 0; k < ns; k++) {
+      double v = w->kk0[(size_t)i * (size_t)ns + (size_t)k];
+      if (isnan(v)) fprintf(out, " %12s", "-");
+      else fprintf(out, " %12.4f", v);
+    }
+    const char *stt = w->state[i] == ST_COMPLETE ? "complete" : w->state[i] == ST_FAILED ? "failed" : "missing";
+    if (w->state[i]) fprintf(out, " %9.2f  %s", w->wall[i], stt);
+    else fprintf(out, " %9s  %s", "-", stt);
+    if (w->state[i] == ST_FAILED) fprintf(out, ": %s", w->msg[i]);
+    fputc('\n', out);
+  }
+}
+
+void dem_grid_writer_close(dem_grid_writer **pw)
+{
+  if (!pw || !*pw) return;
+  dem_grid_writer *w = *pw;
+  pc_store_close(&w->st);
+  writer_free(w);
+  *pw = NULL;
+}
+
+pc_status dem_grid_print_store(pc_store *st, FILE *out)
+{
+  pc_ctx *ctx = pc_store_ctx(st);
+  size_t nr = 0;
+  int nc = 0;
+  double *d = NULL;
+  char **cols = NULL, **units = NULL;
+  PC_TRY(pc_store_read_table(st, "/index", &nr, &nc, &d, &cols, &units));
+  char *hashes = NULL;
+  if (pc_store_read_text(st, "/index_points", &hashes) != PC_OK) pc_ctx_clear(ctx);
+  int ci = -1;
+  for (int c = 0; c < nc; c++)
+    if (strcmp(cols[c], "status") == 0) ci = c;
+  int ncomp = 0, nfail = 0;
+  for (size_t r = 0; r < nr && ci >= 0; r++) {
+    ncomp += d[r * nc + ci] > 0;
+    nfail += d[r * nc + ci] < 0;
+  }
+  fprintf(out, "grid: %zu points: %d complete, %d failed, %zu missing\n", nr, ncomp, nfail,
+          nr - (size_t)ncomp - (size_t)nfail);
+  fprintf(out, "%-16s", "hash");
+  for (int c = 0; c < nc; c++) fprintf(out, " %14.14s", cols[c]);
+  fputc('\n', out);
+  for (size_t r = 0; r < nr; r++) {
+    fprintf(out, "%-16.16s", hashes && strlen(hashes) >= (r + 1) * 17 ? hashes + r * 17 : "?");
+    for (int c = 0; c < nc; c++) fprintf(out, " %14.6g", d[r * nc + c]);
+    fputc('\n', out);
+  }
+  pc_free(ctx, d, nr * (size_t)nc * sizeof(double));
+  pc_store_free_names(st, cols, nc);
+  if (units) pc_store_free_names(st, units, nc);
+  if (hashes) pc_free(ctx, hashes, strlen(hashes) + 1);
+  return PC_OK;
+}
+
+/* ---- threads ----------------------------------------------------------------- */
+
+typedef struct {
+  const dem_grid *g;
+  const char *dir;
+  volatile int *interrupt;
+  pthread_mutex_t mu;
+  pthread_cond_t cv;
+  int *todo, ntodo, next;
+  dem_grid_result *res;   /* one per todo entry */
+  int *done, ndone, taken; /* finished todo positions, in order of finishing */
+  int running, alive;
+  int stop;
+} pool;
+
+typedef struct {
+  pool *p;
+  int id;
+} worker_arg;
+
+static void *worker_main(void *arg)
+{
+  worker_arg *wa = arg;
+  pool *p = wa->p;
+  for (;;) {
+    pthread_mutex_lock(&p->mu);
+    if (p->stop || p->next >= p->ntodo) {
+      p->alive--;
+      pthread_cond_broadcast(&p->cv);
+      pthread_mutex_unlock(&p->mu);
+      return NULL;
+    }
+    int k = p->next++;
+    p->running++;
+    pthread_mutex_unlock(&p->mu);
+    char tmp[2048];
+    dem_grid_tmp_path(p->g, p->todo[k], p->dir, wa->id, tmp, sizeof tmp);
+    dem_grid_run_point(p->g, p->todo[k], tmp, p->interrupt, &p->res[k]);
+    p->res[k].worker = wa->id;
+    pthread_mutex_lock(&p->mu);
+    p->running--;
+    p->done[p->ndone++] = k;
+    pthread_cond_broadcast(&p->cv);
+    pthread_mutex_unlock(&p->mu);
+  }
+}
+
+static void fmt_eta(double s, char *buf, size_t cap)
+{
+  if (!isfinite(s) || s < 0) snprintf(buf, cap, "?");
+  else if (s < 3600) snprintf(buf, cap, "%d:%02d", (int)s / 60, (int)s % 60);
+  else snprintf(buf, cap, "%d:%02d:%02d", (int)s / 3600, ((int)s / 60) % 60, (int)s % 60);
+}
+
+pc_status dem_grid_run(pc_ctx *ctx, const dem_grid *g, const char *path, const dem_grid_run_opts *opts,
+                       int *nfailed)
+{
+  if (nfailed) *nfailed = 0;
+  dem_grid_writer *w = NULL;
+  PC_TRY(dem_grid_writer_open(ctx, g, path, opts->force, &w));
+  int n = dem_grid_npoints(g);
+  char dir[2048];
+  if (opts->tmp_dir) snprintf(dir, sizeof dir, "%s", opts->tmp_dir);
+  else snprintf(dir, sizeof dir, "%s.tmp", path);
+  pool p;
+  memset(&p, 0, sizeof p);
+  p.g = g;
+  p.dir = dir;
+  p.interrupt = opts->interrupt;
+  p.todo = pc_calloc(ctx, (size_t)n + 1, sizeof(int));
+  p.done = pc_calloc(ctx, (size_t)n + 1, sizeof(int));
+  p.res = pc_calloc(ctx, (size_t)n + 1, sizeof(dem_grid_result));
+  pc_status s = PC_OK;
+  if (!p.todo || !p.done || !p.res) {
+    s = PC_ERR_NOMEM;
+    goto out;
+  }
+  for (int i = 0; i < n; i++)
+    if (!dem_grid_writer_has(w, i)) p.todo[p.ntodo++] = i;
+  int cached = n - p.ntodo;
+  pc_progress prog;
+  pc_progress_init(&prog, opts->quiet);
+  if (!opts->quiet)
+    fprintf(stderr, "grid: %d points, %d already in %s (not rerun), %d to run with %d worker%s\n", n, cached,
+            path, p.ntodo, opts->jobs, opts->jobs == 1 ? "" : "s");
+  if (p.ntodo > 0 && mkdir(dir, 0777) != 0 && errno != EEXIST) {
+    s = pc_raise(ctx, PC_ERR_IO, "cannot create the directory %s for the points' runs: %s", dir, strerror(errno));
+    goto out;
+  }
+  int jobs = opts->jobs < 1 ? 1 : opts->jobs;
+  if (jobs > p.ntodo) jobs = p.ntodo;
+  pthread_mutex_init(&p.mu, NULL);
+  pthread_cond_init(&p.cv, NULL);
+  pthread_t th[256];
+  worker_arg wa[256];
+  if (jobs > 256) jobs = 256;
+  int started = 0;
+  p.alive = jobs;
+  for (int t = 0; t < jobs; t++) {
+    wa[t].p = &p;
+    wa[t].id = t;
+    if (pthread_create(&th[t], NULL, worker_main, &wa[t]) != 0) break;
+    started++;
+  }
+  pthread_mutex_lock(&p.mu);
+  p.alive = started;
+  pthread_mutex_unlock(&p.mu);
+  if (started == 0 && p.ntodo > 0) {
+    s = pc_raise(ctx, PC_ERR_LIBRARY, "cannot start worker threads");
+    goto joined;
+  }
+  double t_run = 0;
+  int nrun = 0, nfail_now = 0, interrupted = 0;
+  double t0 = pc_now();
+  for (;;) {
+    pthread_mutex_lock(&p.mu);
+    while (p.taken == p.ndone && p.alive > 0) {
+      struct timespec ts;
+      clock_gettime(CLOCK_REALTIME, &ts);
+      ts.tv_nsec += 250000000L;
+      if (ts.tv_nsec >= 1000000000L) {
+        ts.tv_sec++;
+        ts.tv_nsec -= 1000000000L;
+      }
+      pthread_cond_timedwait(&p.cv, &p.mu, &ts);
+      if (opts->interrupt && *opts->interrupt && !p.stop) p.stop = 1;
+    }
+    if (opts->interrupt && *opts->interrupt) p.stop = 1;
+    int from = p.taken, to = p.ndone, alive = p.alive, running = p.running, next = p.next;
+    p.taken = to;
+    pthread_mutex_unlock(&p.mu);
+    for (int q = from; q < to && s == PC_OK; q++) {
+      int k = p.done[q];
+      dem_grid_result *r = &p.res[k];
+      if (r->status == PC_ERR_INTERRUPTED) {
+        interrupted = 1;
+        continue;
+      }
+      char tmp[2048];
+      dem_grid_tmp_path(g, r->point, dir, r->worker, tmp, sizeof tmp);
+      s = dem_grid_writer_put(w, r, tmp);
+      nrun++;
+      t_run += r->wall_s;
+      if (r->status != PC_OK) {
+        nfail_now++;
+        if (!opts->quiet) {
+          if (prog.drawn) fputc('\n', stderr);
+          prog.drawn = 0;
+          fprintf(stderr, "grid: point %d (%s) failed: %s\n", r->point + 1, dem_grid_point_at(g, r->point)->name,
+                  r->message);
+        }
+      }
+    }
+    if (s != PC_OK) {
+      pthread_mutex_lock(&p.mu);
+      p.stop = 1;
+      pthread_mutex_unlock(&p.mu);
+    }
+    int left = p.ntodo - nrun - running - (p.stop ? 0 : 0);
+    if (left < 0) left = 0;
+    (void)next;
+    char eta[32];
+    double per = nrun ? t_run / nrun : NAN;
+    fmt_eta(per * ((double)left + 0.5 * running) / (double)(jobs ? jobs : 1), eta, sizeof eta);
+    pc_progress_update(&prog, "grid: %d/%d done (%d cached), %d running, %d left, %d failed, %.1f s/point, ETA %s",
+                       cached + nrun, n, cached, running, left, nfail_now, per, eta);
+    if (alive == 0 && p.taken == p.ndone) break;
+  }
+  if (!opts->quiet)
+    pc_progress_done(&prog, "grid: %d/%d points in the store (%d run now in %.1f s, %d cached), %d failed", cached + nrun,
+                     n, nrun, pc_now() - t0, cached, nfail_now);
+  if (s == PC_OK && (interrupted || p.stop)) {
+    int c, f;
+    dem_grid_writer_counts(w, &c, &f);
+    if (c + f < n) s = pc_raise(ctx, PC_ERR_INTERRUPTED, "interrupted; rerun to resume (%d of %d points done)", c + f, n);
+  }
+joined:
+  for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
+  pthread_cond_destroy(&p.cv);
+  pthread_mutex_destroy(&p.mu);
+  rmdir(dir);
+out:
+  if (s == PC_OK && !opts->quiet) dem_grid_writer_summary(w, stdout);
+  if (nfailed && w) dem_grid_writer_counts(w, NULL, nfailed);
+  dem_grid_writer_close(&w);
+  pc_free(ctx, p.todo, ((size_t)n + 1) * sizeof(int));
+  pc_free(ctx, p.done, ((size_t)n + 1) * sizeof(int));
+  pc_free(ctx, p.res, ((size_t)n + 1) * sizeof(dem_grid_result));
+  return s;
+}

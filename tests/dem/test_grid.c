@@ -1,0 +1,448 @@
+/* test_grid.c - grid points, hashing, the store writer, resume and the threaded
+ * runner, on a toy model (fast, deterministic, can be told to fail) so that the
+ * grid logic is tested apart from the DEM; tests/cli/test_grid.sh runs the real
+ * DEM through `propcond grid`. */
+/* pc-test-cases: product lhs bad_configs threads_identical resume_and_cache failed_point interrupt */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "grid.h"
+#include "pc_test.h"
+
+/* ---- the toy model ------------------------------------------------------------ */
+
+typedef struct {
+  long seed;
+  double d;      /* m */
+  double sigma0; /* Pa */
+  int fail;
+  double sleep;  /* s */
+  long rows;
+} toy_params;
+
+#define TOFF(f) offsetof(toy_params, f)
+static const pc_key toy_keys[] = {
+    {"seed", PC_KEY_INT, NULL, 0, 1e9, "1", TOFF(seed), NULL, "seed"},
+    {"particles.diameter", PC_KEY_QUANTITY, "m", 1e-6, 0.01, "0.7 mm", TOFF(d), NULL, "d"},
+    {"breakage.sigma0", PC_KEY_QUANTITY, "Pa", 1, 1e12, "90 MPa", TOFF(sigma0), NULL, "sigma0"},
+    {"toy.fail", PC_KEY_BOOL, NULL, 0, 1, "false", TOFF(fail), NULL, "fail with PC_ERR_UNSTABLE"},
+    {"toy.sleep", PC_KEY_QUANTITY, "s", 0, 10, "0.02 s", TOFF(sleep), NULL, "time per point"},
+    {"toy.rows", PC_KEY_INT, NULL, 2, 100000, "40", TOFF(rows), NULL, "rows of the records"},
+};
+static const pc_schema toy_schema = {"toy", toy_keys, sizeof toy_keys / sizeof toy_keys[0]};
+
+static int toy_runs; /* test bookkeeping only (touched under the runner's threads: a counter, read after joins) */
+static pthread_mutex_t toy_mu = PTHREAD_MUTEX_INITIALIZER;
+
+static pc_status toy_resolve(pc_cfg *cfg, void *p) { return pc_cfg_resolve(cfg, &toy_schema, "", p); }
+static long toy_seed(const void *p) { return ((const toy_params *)p)->seed; }
+
+static pc_status toy_run(pc_ctx *ctx, const void *vp, pc_store *st, const char *group, const char *cfg_text,
+                         dem_grid_counters *c)
+{
+  const toy_params *p = vp;
+  pthread_mutex_lock(&toy_mu);
+  toy_runs++;
+  pthread_mutex_unlock(&toy_mu);
+  struct timespec ts = {(time_t)p->sleep, (long)((p->sleep - floor(p->sleep)) * 1e9)};
+  nanosleep(&ts, NULL);
+  if (pc_ctx_interrupted(ctx)) return pc_raise(ctx, PC_ERR_INTERRUPTED, "interrupted");
+  PC_TRY(pc_store_group(st, group));
+  char path[128];
+  snprintf(path, sizeof path, "%s/params_text", group);
+  PC_TRY(pc_store_write_text(st, path, cfg_text));
+  if (p->fail) {
+    pc_store_attr_str(st, group, "status", "failed");
+    return pc_raise(ctx, PC_ERR_UNSTABLE, "toy: kinetic energy grew by 1e12 in 3 steps (forced)");
+  }
+  size_t n = (size_t)p->rows;
+  double *d = pc_calloc(ctx, n * 2, sizeof(double));
+  if (!d) return PC_ERR_NOMEM;
+  pc_rng r;
+  pc_rng_seed(&r, (unsigned long long)p->seed);
+  for (size_t i = 0; i < n; i++) {
+    double s = 40e6 * (double)i / (double)(n - 1);
+    d[2 * i] = s;
+    d[2 * i + 1] = p->d * p->d / 180.0 * exp(-s / p->sigma0) * (1 + 1e-3 * pc_rng_normal(&r));
+  }
+  const char *cols[] = {"stress", "permeability"};
+  const char *units[] = {"Pa", "m^2"};
+  snprintf(path, sizeof path, "%s/records", group);
+  pc_status s = pc_store_write_table(st, path, 2, cols, units, n, d);
+  pc_free(ctx, d, n * 2 * sizeof(double));
+  c->steps = 1000 + p->seed;
+  c->particles = 455;
+  return s;
+}
+
+static const dem_grid_model toy = {"toy", "toy-1", &toy_schema, sizeof(toy_params), toy_resolve, toy_seed,
+                                   toy_run, "records", "stress", "permeability"};
+
+/* ---- helpers ----------------------------------------------------------------- */
+
+static pc_units *units;
+
+static void write_file(const char *path, const char *text)
+{
+  FILE *f = fopen(path, "w");
+  if (f) {
+    fputs(text, f);
+    fclose(f);
+  }
+}
+
+static const char base_yaml[] = "kind: toy\nseed: 5\nparticles:\n  diameter: 0.7 mm\nbreakage:\n  sigma0: 90 MPa\n"
+                                "toy:\n  sleep: 0.02 s\n";
+
+/* Grid from text; base written beside it. Returns NULL (and prints) on config problems. */
+static dem_grid *grid_from(pc_ctx *ctx, const char *name, const char *text, pc_cfg **cfgp, int expect_ok)
+{
+  char gpath[256], tmp[256];
+  /* cases run in parallel in one folder: replace the shared base atomically */
+  snprintf(tmp, sizeof tmp, "toy-base.yaml.%s", name);
+  write_file(tmp, base_yaml);
+  rename(tmp, "toy-base.yaml");
+  snprintf(gpath, sizeof gpath, "%s.yaml", name);
+  write_file(gpath, text);
+  pc_cfg *cfg = NULL;
+  pc_cfg_load(ctx, units, gpath, &cfg);
+  dem_grid *g = NULL;
+  pc_status s = cfg ? dem_grid_create(ctx, cfg, &toy, NULL, 0, &g) : PC_ERR_IO;
+  if (expect_ok && s != PC_OK) {
+    fprintf(stderr, "  grid %s: %s\n", name, pc_status_str(s));
+    pc_cfg_print_diags(cfg, stderr);
+  }
+  *cfgp = cfg;
+  if (s != PC_OK && expect_ok) {
+    dem_grid_destroy(&g);
+    return NULL;
+  }
+  return g;
+}
+
+static const char grid4[] = "kind: grid\nbase: toy-base.yaml\naxes:\n  particles.diameter: [0.3 mm, 0.6 mm]\n"
+                            "  seed: [1, 2]\n";
+
+/* Read a point's records table (caller frees). */
+static double *read_records(pc_ctx *ctx, const char *store, const char *name, size_t *nrows)
+{
+  pc_store *st = NULL;
+  *nrows = 0;
+  if (pc_store_open(ctx, store, PC_STORE_READ, &st) != PC_OK) return NULL;
+  char path[128];
+  snprintf(path, sizeof path, "/points/%s/records", name);
+  size_t nr = 0;
+  int nc = 0;
+  double *d = NULL;
+  if (pc_store_read_table(st, path, &nr, &nc, &d, NULL, NULL) != PC_OK) d = NULL;
+  pc_store_close(&st);
+  *nrows = nr * (size_t)nc;
+  return d;
+}
+
+static char *read_attr(pc_ctx *ctx, const char *store, const char *obj, const char *name)
+{
+  pc_store *st = NULL;
+  if (pc_store_open(ctx, store, PC_STORE_READ, &st) != PC_OK) return NULL;
+  char *v = NULL;
+  if (pc_store_get_attr_text(st, obj, name, &v) != PC_OK) v = NULL;
+  pc_store_close(&st);
+  return v;
+}
+
+static void rm_store(const char *path)
+{
+  unlink(path);
+  char buf[256];
+  snprintf(buf, sizeof buf, "%s.partial", path);
+  unlink(buf);
+}
+
+static pc_status run(pc_ctx *ctx, dem_grid *g, const char *store, int jobs, int force, volatile int *intr)
+{
+  dem_grid_run_opts o = {jobs, force, 1, intr, NULL};
+  return dem_grid_run(ctx, g, store, &o, NULL);
+}
+
+/* ---- cases ---------------------------------------------------------------------- */
+
+static int t_product(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_cfg *cfg = NULL;
+  dem_grid *g = grid_from(&ctx, "g-product", grid4, &cfg, 1);
+  CHECK(g != NULL, "grid not built");
+  if (!g) return 1;
+  CHECK(dem_grid_npoints(g) == 4, "%d points", dem_grid_npoints(g));
+  CHECK(dem_grid_naxes(g) == 2, "%d axes", dem_grid_naxes(g));
+  const dem_grid_point *p0 = dem_grid_point_at(g, 0), *p3 = dem_grid_point_at(g, 3);
+  CHECK(strcmp(p0->value[0], "0.3 mm") == 0 && strcmp(p0->value[1], "1") == 0, "%s %s", p0->value[0], p0->value[1]);
+  CHECK(strcmp(p3->value[0], "0.6 mm") == 0 && strcmp(p3->value[1], "2") == 0, "%s %s", p3->value[0], p3->value[1]);
+  CHECK_REL(p0->si[0], 0.3e-3, 1e-12);
+  CHECK_REL(p3->si[1], 2, 1e-12);
+  CHECK_REL(((const toy_params *)p3->params)->d, 0.6e-3, 1e-12);
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < i; j++)
+      CHECK(dem_grid_point_at(g, i)->hash != dem_grid_point_at(g, j)->hash, "points %d and %d share a hash", i, j);
+  CHECK(strstr(p0->yaml, "0.3 mm") != NULL, "yaml: %s", p0->yaml);
+  /* same inputs, same hash: a second build agrees */
+  pc_cfg *cfg2 = NULL;
+  dem_grid *g2 = grid_from(&ctx, "g-product2", grid4, &cfg2, 1);
+  CHECK(g2 && dem_grid_point_at(g2, 2)->hash == dem_grid_point_at(g, 2)->hash, "hash not reproducible");
+  dem_grid_destroy(&g2);
+  pc_cfg_destroy(&cfg2);
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  return 0;
+}
+
+static int t_lhs(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_cfg *cfg = NULL;
+  const char *txt = "kind: grid\nbase: toy-base.yaml\nsampling: lhs\nsamples: 7\nlhs_seed: 11\naxes:\n"
+                    "  breakage.sigma0: [30 MPa, 150 MPa]\n  seed: [1, 70]\n";
+  dem_grid *g = grid_from(&ctx, "g-lhs", txt, &cfg, 1);
+  CHECK(g != NULL, "lhs grid not built");
+  if (!g) return 1;
+  CHECK(dem_grid_npoints(g) == 7, "%d", dem_grid_npoints(g));
+  int hit[7] = {0}, hit2[7] = {0};
+  for (int i = 0; i < 7; i++) {
+    const dem_grid_point *p = dem_grid_point_at(g, i);
+    double s = p->si[0];
+    CHECK(s >= 30e6 && s <= 150e6, "sigma0 %g outside the box", s);
+    int k = (int)floor((s - 30e6) / (120e6 / 7));
+    if (k >= 0 && k < 7) hit[k]++;
+    long seed = ((const toy_params *)p->params)->seed;
+    CHECK(seed >= 1 && seed <= 70, "seed %ld", seed);
+    int k2 = (int)((seed - 1) / 10);
+    if (k2 >= 0 && k2 < 7) hit2[k2]++;
+  }
+  for (int k = 0; k < 7; k++) CHECK(hit[k] == 1 && hit2[k] == 1, "stratum %d hit %d / %d times", k, hit[k], hit2[k]);
+  pc_cfg *cfg2 = NULL;
+  dem_grid *g2 = grid_from(&ctx, "g-lhs2", txt, &cfg2, 1);
+  for (int i = 0; g2 && i < 7; i++)
+    CHECK(dem_grid_point_at(g2, i)->hash == dem_grid_point_at(g, i)->hash, "lhs not reproducible at %d", i);
+  dem_grid_destroy(&g2);
+  pc_cfg_destroy(&cfg2);
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  return 0;
+}
+
+static int has_diag(pc_cfg *cfg, const char *a, const char *b)
+{
+  for (int i = 0; i < pc_cfg_ndiag(cfg); i++)
+    if (strstr(pc_cfg_diag(cfg, i), a) && (!b || strstr(pc_cfg_diag(cfg, i), b))) return 1;
+  return 0;
+}
+
+static int t_bad_configs(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_cfg *cfg = NULL;
+  /* an unknown axis key and an impossible value, reported together */
+  const char *txt = "kind: grid\nbase: toy-base.yaml\naxes:\n  particles.diamter: [1 mm]\n"
+                    "  breakage.sigma0: [30 MPa, -5 MPa]\n  seed: [1, 2]\n";
+  dem_grid *g = grid_from(&ctx, "g-bad", txt, &cfg, 0);
+  CHECK(pc_cfg_ndiag(cfg) >= 2, "%d diagnostics", pc_cfg_ndiag(cfg));
+  CHECK(has_diag(cfg, "particles.diamter", "did you mean 'particles.diameter'"), "unknown axis key not named");
+  CHECK(has_diag(cfg, "g-bad.yaml:4", NULL), "no line of the axis");
+  CHECK(has_diag(cfg, "breakage.sigma0=-5 MPa", NULL), "bad value's point not named");
+  for (int i = 0; i < pc_cfg_ndiag(cfg); i++) fprintf(stderr, "    (expected) %s\n", pc_cfg_diag(cfg, i));
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  /* lhs without [lo, hi] and without samples */
+  txt = "kind: grid\nbase: toy-base.yaml\nsampling: lhs\naxes:\n  seed: [1, 2, 3]\n";
+  g = grid_from(&ctx, "g-bad2", txt, &cfg, 0);
+  CHECK(has_diag(cfg, "lo, hi", NULL), "lhs box not asked for");
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  /* a missing base file names it */
+  txt = "kind: grid\nbase: nowhere.yaml\naxes:\n  seed: [1]\n";
+  g = grid_from(&ctx, "g-bad3", txt, &cfg, 0);
+  CHECK(has_diag(cfg, "nowhere.yaml", NULL), "missing base not named");
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  /* duplicate points */
+  txt = "kind: grid\nbase: toy-base.yaml\naxes:\n  seed: [1, 1]\n";
+  g = grid_from(&ctx, "g-bad4", txt, &cfg, 0);
+  CHECK(has_diag(cfg, "same inputs", NULL), "duplicate points not found");
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  return 0;
+}
+
+static int same_records(pc_ctx *ctx, const dem_grid *g, const char *a, const char *b)
+{
+  int same = 1;
+  for (int i = 0; i < dem_grid_npoints(g); i++) {
+    size_t na, nb;
+    double *da = read_records(ctx, a, dem_grid_point_at(g, i)->name, &na);
+    double *db = read_records(ctx, b, dem_grid_point_at(g, i)->name, &nb);
+    if (!da || !db || na != nb || memcmp(da, db, na * sizeof(double)) != 0) same = 0;
+    if (da) pc_free(ctx, da, na * sizeof(double));
+    if (db) pc_free(ctx, db, nb * sizeof(double));
+  }
+  return same;
+}
+
+static int t_threads_identical(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_cfg *cfg = NULL;
+  dem_grid *g = grid_from(&ctx, "g-thr", grid4, &cfg, 1);
+  if (!g) return 1;
+  rm_store("thr1.h5");
+  rm_store("thr3.h5");
+  CHECK(run(&ctx, g, "thr1.h5", 1, 0, NULL) == PC_OK, "%s", ctx.msg);
+  CHECK(run(&ctx, g, "thr3.h5", 3, 0, NULL) == PC_OK, "%s", ctx.msg);
+  CHECK(same_records(&ctx, g, "thr1.h5", "thr3.h5"), "-j 1 and -j 3 differ");
+  char *k = read_attr(&ctx, "thr3.h5", "/", "pc_kind");
+  CHECK(k && strcmp(k, "grid") == 0, "pc_kind %s", k ? k : "(none)");
+  if (k) pc_free(&ctx, k, strlen(k) + 1);
+  char grp[64];
+  snprintf(grp, sizeof grp, "/points/%s", dem_grid_point_at(g, 1)->name);
+  char *ax = read_attr(&ctx, "thr3.h5", grp, "axis.seed");
+  CHECK(ax && strcmp(ax, "2") == 0, "axis.seed %s", ax ? ax : "(none)");
+  if (ax) pc_free(&ctx, ax, strlen(ax) + 1);
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  return 0;
+}
+
+static int t_resume_and_cache(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_cfg *cfg = NULL;
+  dem_grid *g = grid_from(&ctx, "g-res", grid4, &cfg, 1);
+  if (!g) return 1;
+  rm_store("res.h5");
+  toy_runs = 0;
+  CHECK(run(&ctx, g, "res.h5", 2, 0, NULL) == PC_OK, "%s", ctx.msg);
+  CHECK(toy_runs == 4, "first run ran %d points", toy_runs);
+  char grp0[64];
+  snprintf(grp0, sizeof grp0, "/points/%s", dem_grid_point_at(g, 0)->name);
+  char *t0 = read_attr(&ctx, "res.h5", grp0, "end_utc");
+  /* a half-written point: group present, no `complete` */
+  pc_store *st = NULL;
+  CHECK(pc_store_open(&ctx, "res.h5", PC_STORE_APPEND, &st) == PC_OK, "%s", ctx.msg);
+  char grp3[64];
+  snprintf(grp3, sizeof grp3, "/points/%s", dem_grid_point_at(g, 3)->name);
+  pc_store_unlink(st, grp3);
+  pc_store_group(st, grp3);
+  pc_store_attr_str(st, grp3, "status", "running");
+  pc_store_close(&st);
+  toy_runs = 0;
+  sleep(1); /* end_utc has a resolution of 1 s: a rerun of point 0 would show */
+  CHECK(run(&ctx, g, "res.h5", 2, 0, NULL) == PC_OK, "%s", ctx.msg);
+  CHECK(toy_runs == 1, "resume ran %d points (want the half-written one)", toy_runs);
+  char *t1 = read_attr(&ctx, "res.h5", grp0, "end_utc");
+  CHECK(t0 && t1 && strcmp(t0, t1) == 0, "finished point rewritten: %s -> %s", t0 ? t0 : "-", t1 ? t1 : "-");
+  char *c3 = read_attr(&ctx, "res.h5", grp3, "complete");
+  CHECK(c3 && strcmp(c3, "1") == 0, "half-written point not completed");
+  if (t0) pc_free(&ctx, t0, strlen(t0) + 1);
+  if (t1) pc_free(&ctx, t1, strlen(t1) + 1);
+  if (c3) pc_free(&ctx, c3, strlen(c3) + 1);
+  toy_runs = 0;
+  CHECK(run(&ctx, g, "res.h5", 2, 0, NULL) == PC_OK, "%s", ctx.msg);
+  CHECK(toy_runs == 0, "finished grid ran %d points again", toy_runs);
+  /* one axis value changed: only the points that have it run */
+  pc_cfg *cfg2 = NULL;
+  dem_grid *g2 = grid_from(&ctx, "g-res2",
+                           "kind: grid\nbase: toy-base.yaml\naxes:\n  particles.diameter: [0.3 mm, 0.42 mm]\n"
+                           "  seed: [1, 2]\n",
+                           &cfg2, 1);
+  toy_runs = 0;
+  CHECK(g2 && run(&ctx, g2, "res.h5", 2, 0, NULL) == PC_OK, "%s", ctx.msg);
+  CHECK(toy_runs == 2, "changed axis ran %d points (want 2)", toy_runs);
+  toy_runs = 0;
+  CHECK(g2 && run(&ctx, g2, "res.h5", 2, 1, NULL) == PC_OK, "%s", ctx.msg);
+  CHECK(toy_runs == 4, "--force ran %d points (want 4)", toy_runs);
+  dem_grid_destroy(&g2);
+  pc_cfg_destroy(&cfg2);
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  return 0;
+}
+
+static int t_failed_point(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_cfg *cfg = NULL;
+  dem_grid *g = grid_from(&ctx, "g-fail",
+                          "kind: grid\nbase: toy-base.yaml\naxes:\n  toy.fail: [false, true]\n  seed: [1, 2]\n", &cfg,
+                          1);
+  if (!g) return 1;
+  rm_store("fail.h5");
+  int nf = -1;
+  dem_grid_run_opts o = {2, 0, 1, NULL, NULL};
+  CHECK(dem_grid_run(&ctx, g, "fail.h5", &o, &nf) == PC_OK, "%s", ctx.msg);
+  CHECK(nf == 2, "%d failed", nf);
+  char grp[64];
+  snprintf(grp, sizeof grp, "/points/%s", dem_grid_point_at(g, 2)->name);
+  char *st = read_attr(&ctx, "fail.h5", grp, "status");
+  char *msg = read_attr(&ctx, "fail.h5", grp, "message");
+  CHECK(st && strcmp(st, "failed") == 0, "status %s", st ? st : "-");
+  CHECK(msg && strstr(msg, "kinetic energy grew"), "message %s", msg ? msg : "-");
+  snprintf(grp, sizeof grp, "/points/%s", dem_grid_point_at(g, 1)->name);
+  char *ok = read_attr(&ctx, "fail.h5", grp, "status");
+  CHECK(ok && strcmp(ok, "complete") == 0, "status %s", ok ? ok : "-");
+  if (st) pc_free(&ctx, st, strlen(st) + 1);
+  if (msg) pc_free(&ctx, msg, strlen(msg) + 1);
+  if (ok) pc_free(&ctx, ok, strlen(ok) + 1);
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  return 0;
+}
+
+static int t_interrupt(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_cfg *cfg = NULL;
+  dem_grid *g = grid_from(&ctx, "g-int", grid4, &cfg, 1);
+  if (!g) return 1;
+  rm_store("int.h5");
+  volatile int flag = 1; /* interrupted before it starts: nothing runs to the end */
+  CHECK(run(&ctx, g, "int.h5", 2, 0, &flag) == PC_ERR_INTERRUPTED, "status %s", pc_status_name(ctx.status));
+  CHECK(strstr(ctx.msg, "rerun to resume") != NULL, "%s", ctx.msg);
+  flag = 0;
+  toy_runs = 0;
+  CHECK(run(&ctx, g, "int.h5", 2, 0, &flag) == PC_OK, "%s", ctx.msg);
+  CHECK(toy_runs >= 1, "resume ran %d", toy_runs);
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  return 0;
+}
+
+int main(int argc, char **argv)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  if (pc_units_create(&ctx, &units) != PC_OK) {
+    fprintf(stderr, "units: %s\n", ctx.msg);
+    return 1;
+  }
+  static const pc_test_case cases[] = {
+      {"product", t_product},           {"lhs", t_lhs},
+      {"bad_configs", t_bad_configs},   {"threads_identical", t_threads_identical},
+      {"resume_and_cache", t_resume_and_cache}, {"failed_point", t_failed_point},
+      {"interrupt", t_interrupt},
+  };
+  int rc = pc_test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
+  pc_units_destroy(&units);
+  return rc;
+}
