@@ -60,6 +60,7 @@ struct cpl_ode {
   double *jwork;            /* n*n column-major Jacobian workspace */
   double *ywork, *fwork, *f1work; /* n each: difference quotients */
   int *rootinfo;            /* nroots */
+  size_t rootinfo_size;     /* bytes */
   int cb_fail;              /* a callback returned < 0 */
   int interrupted;
   char libmsg[512];         /* last message from the library's error handler */
@@ -220,7 +221,14 @@ static pc_status cv_create(cpl_ode *o, double t0, const double *y0)
     memcpy(N_VGetArrayPointer(o->cvec), o->constr, sizeof(double) * (size_t)n);
     PC_TRY(cv_check(o, CVodeSetConstraints(o->cv, o->cvec), "CVodeSetConstraints"));
   }
-  if (o->p.nroots > 0) PC_TRY(cv_check(o, CVodeRootInit(o->cv, o->p.nroots, cv_root), "CVodeRootInit"));
+  if (o->p.nroots > 0) {
+    PC_TRY(cv_check(o, CVodeRootInit(o->cv, o->p.nroots, cv_root), "CVodeRootInit"));
+    if (o->p.root_direction) {
+      int dir[64];
+      for (int i = 0; i < o->p.nroots && i < 64; i++) dir[i] = o->p.root_direction[i];
+      PC_TRY(cv_check(o, CVodeSetRootDirection(o->cv, dir), "CVodeSetRootDirection"));
+    }
+  }
   return PC_OK;
 }
 
@@ -357,6 +365,7 @@ pc_status cpl_ode_create(pc_ctx *ctx, const cpl_ode_params *p, double t0, const 
     return pc_raise(ctx, PC_ERR_INVALID, "ODE: %d root functions but no root callback", p->nroots);
   if (p->nroots > 0 && type->fam != FAMILY_CVODE)
     return pc_raise(ctx, PC_ERR_INVALID, "ODE: root finding needs a CVODE method, not '%s'", type->name);
+  if (p->nroots > 64) return pc_raise(ctx, PC_ERR_INVALID, "ODE: %d root functions (at most 64)", p->nroots);
   if (p->lband >= 0 && (p->uband < 0 || p->lband >= p->n || p->uband >= p->n))
     return pc_raise(ctx, PC_ERR_INVALID, "ODE: band widths lband = %d, uband = %d for n = %d", p->lband,
                     p->uband, p->n);
@@ -376,7 +385,8 @@ pc_status cpl_ode_create(pc_ctx *ctx, const cpl_ode_params *p, double t0, const 
   o->ywork = pc_malloc(ctx, n * sizeof(double));
   o->fwork = pc_malloc(ctx, n * sizeof(double));
   o->f1work = pc_malloc(ctx, n * sizeof(double));
-  o->rootinfo = pc_calloc(ctx, (size_t)(p->nroots > 0 ? p->nroots : 1), sizeof(int));
+  o->rootinfo_size = (size_t)(p->nroots > 0 ? p->nroots : 1) * sizeof(int);
+  o->rootinfo = pc_calloc(ctx, 1, o->rootinfo_size);
   if (!o->atolv || !o->jwork || !o->ywork || !o->fwork || !o->f1work || !o->rootinfo) {
     pc_status s = ctx->status;
     cpl_ode_destroy(&o);
@@ -421,6 +431,16 @@ pc_status cpl_ode_advance(cpl_ode *o, double tout, double *t, double *y, int *ro
 void cpl_ode_root_info(const cpl_ode *o, int *info)
 {
   for (int i = 0; i < o->p.nroots; i++) info[i] = o->rootinfo[i];
+}
+
+void cpl_ode_roots_off(cpl_ode *o)
+{
+  if (o->cv && o->p.nroots > 0) {
+    long v;
+    if (CVodeGetNumGEvals(o->cv, &v) == CV_SUCCESS) o->base.root_evals += v;
+    CVodeRootInit(o->cv, 0, NULL);
+  }
+  o->p.nroots = 0;
 }
 
 void cpl_ode_set_tstop(cpl_ode *o, double tstop)
@@ -490,7 +510,7 @@ void cpl_ode_destroy(cpl_ode **op)
   pc_free(ctx, o->fwork, n * sizeof(double));
   pc_free(ctx, o->f1work, n * sizeof(double));
   pc_free(ctx, o->gy, n * sizeof(double));
-  pc_free(ctx, o->rootinfo, (size_t)(o->p.nroots > 0 ? o->p.nroots : 1) * sizeof(int));
+  pc_free(ctx, o->rootinfo, o->rootinfo_size);
   pc_free(ctx, o, sizeof *o);
   *op = NULL;
 }

@@ -43,6 +43,7 @@ typedef struct {
                                stats.constraints_ignored = 1. */
   int nroots;               /* number of root functions (CVODE only) */
   cpl_root_fn root;         /* required when nroots > 0 */
+  const int *root_direction;/* nroots entries: -1 falling only, +1 rising only, 0 both; NULL: both */
   long max_steps;           /* per call of cpl_ode_advance; <= 0: 100000 */
   double h0;                /* initial step, s; 0: the method's own choice */
   double hmax;              /* largest step, s; 0: unbounded */
@@ -83,6 +84,9 @@ pc_status cpl_ode_advance(cpl_ode *o, double tout, double *t, double *y, int *ro
 /* For each root function: +1 / -1 when it crossed zero rising / falling at
  * the last root return, 0 otherwise. info has nroots entries. */
 void cpl_ode_root_info(const cpl_ode *o, int *info);
+/* Stop looking for roots (e.g. once the first crossing is known): CVODE
+ * otherwise reports a root that stays within roundoff of zero as an error. */
+void cpl_ode_roots_off(cpl_ode *o);
 /* Restart at (t0, y0) with the same settings (after a discontinuity, e.g. a
  * new phase of the schedule). Keeps the statistics. */
 pc_status cpl_ode_reinit(cpl_ode *o, double t0, const double *y0);

@@ -1,0 +1,597 @@
+/* cpl_model.c - the closure-stress / conductivity ODE model of one proppant
+ * pack in one fracture (cpl_model.h): the mechanism table, the analytic
+ * (no-DEM) pack response, the right-hand side and the phase-by-phase driver
+ * with root finding for "conductivity below the threshold". */
+#include "cpl_model.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define R_GAS 8.314462618 /* J/(mol K) */
+#define DAY 86400.0
+#define YEAR (365.25 * DAY)
+#define MPA 1e6
+#define U_FLOOR 1e-6 /* corrosion: u = s^(n-2) below this decays exponentially instead of reaching 0 */
+
+const double cpl_report_times[CPL_NREPORT] = {DAY, 30 * DAY, YEAR, 5 * YEAR, 20 * YEAR};
+
+const char *const cpl_traj_cols[CPL_TRAJ_NCOL] = {
+    "t", "phase", "p_fluid", "p_res", "T_face", "shmin", "stress", "strength_ratio",
+    "strain", "embedment", "width", "permeability", "conductivity", "integral"};
+const char *const cpl_traj_units[CPL_TRAJ_NCOL] = {"s", "-", "Pa", "Pa", "K", "Pa", "Pa", "-",
+                                                   "-", "m", "m", "m^2", "m^3", "m^3 s"};
+
+/* ---- the mechanism table ---- */
+static const cpl_mech mechs[CPL_NMECH] = {
+    {"poroelastic", CPL_MECH_PORO, 1, {"p_res", NULL}, {"MPa", NULL}, {1, 0}, {10, 0},
+     "near-fracture pore pressure relaxes to the fluid pressure; dShmin = A dp"},
+    {"thermal", CPL_MECH_THERMAL, 1, {"dT_face", NULL}, {"K", NULL}, {0, 0}, {10, 0},
+     "fracture faces cool toward the fluid; dShmin = E a_T dT/(1-nu) f"},
+    {"creep", CPL_MECH_CREEP, 2, {"strain_pack", "strain_creep"}, {"-", "-"}, {1, 1}, {1e-2, 1e-3},
+     "pack strain relaxes to the response's equilibrium, plus log-time creep"},
+    {"corrosion", CPL_MECH_CORROSION, 1, {"q_strength", NULL}, {"-", NULL}, {1, 0}, {1, 0},
+     "stress corrosion of the grains (Charles' law, Arrhenius) lowers sigma0"},
+    {"embedment", CPL_MECH_EMBED, 1, {"embedment", NULL}, {"um", NULL}, {1, 0}, {1, 0},
+     "grains embed into both faces (Hertz, growing with time)"},
+    {"dissolution", CPL_MECH_DISSOLVE, 1, {"strain_ps", NULL}, {"-", NULL}, {1, 0}, {1e-3, 0},
+     "pressure solution at grain contacts (Arrhenius, ~ s'/d^3)"},
+};
+
+const cpl_mech *cpl_mech_find(const char *name)
+{
+  for (int i = 0; name && i < CPL_NMECH; i++)
+    if (strcmp(mechs[i].name, name) == 0) return &mechs[i];
+  return NULL;
+}
+const cpl_mech *cpl_mech_at(int i) { return (i >= 0 && i < CPL_NMECH) ? &mechs[i] : NULL; }
+
+/* ---- closed forms shared with the tests ---- */
+
+double cpl_stress_path(const cpl_model_params *p) { return p->biot * (1 - 2 * p->rock_nu) / (1 - p->rock_nu); }
+
+double cpl_initial_width(const cpl_model_params *p, const cpl_proppant *pp)
+{
+  return p->concentration * (1 + pp->e0) / pp->density;
+}
+
+double cpl_size_strength(const cpl_proppant *pp, double sigma0)
+{
+  return sigma0 * pow(pp->diameter / pp->d_ref, -3.0 / pp->weibull_m);
+}
+
+double cpl_hertz_embedment(const cpl_model_params *p, const cpl_proppant *pp, double stress)
+{
+  if (!(stress > 0)) return 0;
+  double cr = (1 - p->rock_nu * p->rock_nu) / p->rock_E;        /* rock compliance */
+  double cg = (1 - pp->grain_nu * pp->grain_nu) / pp->grain_E;  /* grain compliance */
+  double estar = 1 / (cr + cg);
+  double F = stress * pp->diameter * pp->diameter; /* one grain per d^2 of face */
+  double R = 0.5 * pp->diameter;
+  double approach = cbrt(9 * F * F / (16 * R * estar * estar));
+  return approach * cr / (cr + cg); /* the rock's share of the approach */
+}
+
+/* ---- the analytic pack response ---- */
+
+void cpl_analytic_defaults(cpl_analytic_params *a)
+{
+  /* Calibrated (docs/coupling.md): beta from the white-sand 20/40 crush rating
+   * (~10 % crushed at 6,000 psi); hertz_c and e0 = 0.8 by least squares on the
+   * CARBOHSP 20/40 bauxite permeability and width (2k-14k psi, rms log error 5 %);
+   * de_crush and fines_g: fragments a fifth of the parent size fill the voids. */
+  a->beta = 0.5;
+  a->de_crush = 0.3;
+  a->fines_g = 4.0;
+  a->hertz_c = 26.0;
+  a->k_rel_err = 0.3;
+  a->strain_rel_err = 0.2;
+}
+
+int cpl_response_analytic(void *ud, const cpl_proppant *pp, double stress, double sigma0, cpl_pack_state *out)
+{
+  const cpl_analytic_params *a = ud;
+  if (!(stress >= 0) || !(sigma0 > 0)) return stress < 0 || sigma0 <= 0 ? 1 : -1;
+  double ss = cpl_size_strength(pp, sigma0);
+  double x = a->beta * stress / ss;
+  double chi = -expm1(-pow(x, pp->weibull_m));
+  double es = pp->grain_E / (2 * (1 - pp->grain_nu * pp->grain_nu));
+  double eh = a->hertz_c * pow(stress / es, 2.0 / 3.0);
+  double e = pp->e0 - a->de_crush * chi - (1 + pp->e0) * eh;
+  /* A pack keeps some porosity: a softplus floor at e_min = 0.05 (width
+   * 0.005) avoids a kink and is exact (e = raw value) away from the floor. */
+  const double emin = 0.05, h = 0.005;
+  double de = (e - emin) / h;
+  e = de > 40 ? e : emin + h * log1p(exp(de));
+  double s0 = 6 / pp->diameter * (1 + a->fines_g * chi);
+  out->void_ratio = e;
+  out->permeability = e * e * e / ((1 + e) * 5 * s0 * s0);
+  out->strain = fmax(0.0, (pp->e0 - e) / (1 + pp->e0));
+  out->k_rel_err = a->k_rel_err;
+  out->strain_err = a->strain_rel_err * out->strain;
+  return isfinite(out->permeability) && isfinite(out->strain) ? 0 : -1;
+}
+
+/* ---- defaults ---- */
+
+void cpl_model_defaults(cpl_model_params *p)
+{
+  memset(p, 0, sizeof *p);
+  p->shmin0 = 42.5 * MPA;        /* FORGE.md: 39-46 MPa at TVD, middle */
+  p->p0 = 24 * MPA;              /* FORGE.md: 22-26 MPa (model), middle */
+  p->T_res = 225 + 273.15;       /* FORGE.md: 219-230 C */
+  p->rock_E = 58.5e9;            /* FORGE.md: 55-62 GPa */
+  p->rock_nu = 0.28;             /* FORGE.md: 0.26-0.30 */
+  p->biot = 0.47;                /* FORGE.md */
+  p->alpha_T = 1.5e-6;           /* FORGE.md: models 1-2e-6/K (lab 6-9e-6: run both) */
+  p->thermal_factor = 0.5;       /* FORGE.md: in [0, 1], middle */
+  p->concentration = 4.88;       /* 1 lb/ft^2: half the API 2 lb/ft^2 (assumed field loading) */
+  p->mu = 1.4e-4;                /* water at ~190 C (IAPWS), Pa s */
+  p->flow_length = 90;           /* FORGE.md: producer ~90 m from the injector */
+  p->flow_height = 100;          /* assumed extent of the propped fracture normal to the flow */
+  p->rate = 26.5e-3;             /* FORGE.md: 420 gpm */
+  p->threshold = 100 * 3.00813e-16 * 1.0; /* 100 md ft (assumed; see docs) */
+  p->life = 20 * YEAR;
+  /* Schedule at a point of the fracture near the producer (docs/coupling.md). */
+  p->nphases = 5;
+  p->phases[0] = (cpl_phase){"stimulation", 3 * 3600, 47 * MPA, 70 + 273.15};
+  p->phases[1] = (cpl_phase){"shut-in", 120 * DAY, 24 * MPA, 225 + 273.15};
+  p->phases[2] = (cpl_phase){"circulation", 30 * DAY, 26 * MPA, 188 + 273.15};
+  p->phases[3] = (cpl_phase){"shut-in", 60 * DAY, 24 * MPA, 225 + 273.15};
+  p->phases[4] = (cpl_phase){"production", 20 * YEAR, 16.5 * MPA, 190 + 273.15};
+  for (int i = 0; i < CPL_NMECH; i++) p->on[i] = 1;
+  p->tau_p = 10 * DAY;
+  p->tau_T = 30 * DAY;
+  p->creep_tau_r = 600;
+  p->creep_tau_c = 3600;
+  p->creep_c = 0.03;
+  p->creep_recover = 0.3;
+  p->sc_t_ref = 60;
+  p->sc_T_ref = 293.15;
+  p->sc_beta = 1.0;
+  p->sc_floor = 0.4;
+  p->sc_rate_cap = 1e12;
+  p->emb_tau = 2 * DAY;
+  p->emb_factor = 2.0;
+  p->ps_rate = 0.1 / (14 * DAY * 1.4427); /* e-folding to ps_max in ~2 weeks at the reference */
+  p->ps_Ea = 75e3;
+  p->ps_T_ref = 200 + 273.15;
+  p->ps_sigma_ref = 25 * MPA;
+  p->ps_d_ref = 0.5e-3;
+  p->ps_max = 0.1;
+  p->method = NULL;
+  p->rtol = 1e-6;
+  p->response_z = 0;
+  p->ntraj = 120;
+}
+
+/* ---- the model ---- */
+
+struct cpl_model {
+  pc_ctx *ctx;
+  cpl_model_params p;
+  cpl_proppant pp;
+  cpl_response resp;
+  int idx[CPL_NMECH];
+  int n;
+  double A;           /* stress path, - */
+  double w0;          /* m */
+  double cref;        /* conductivity scale of the integral, m^3 */
+  double ss0;         /* initial strength at size, Pa */
+  int phase;          /* current phase */
+  double tphase[CPL_MAX_PHASES + 1]; /* phase start times, s */
+  int nph;            /* phases used */
+};
+
+int cpl_model_state_index(const cpl_model *m, cpl_mech_id id) { return m->idx[id]; }
+int cpl_model_nstate(const cpl_model *m) { return m->n; }
+
+static double arrhenius(double Ea, double T, double Tref) { return exp(-Ea / R_GAS * (1 / T - 1 / Tref)); }
+
+int cpl_model_eval(const cpl_model *m, int phase, double t, const double *y, cpl_eval *ev)
+{
+  const cpl_model_params *p = &m->p;
+  const cpl_phase *ph = &p->phases[phase];
+  memset(ev, 0, sizeof *ev);
+  ev->t = t;
+  ev->p_fluid = ph->p_fluid;
+  ev->p_res = m->idx[CPL_MECH_PORO] >= 0 ? y[m->idx[CPL_MECH_PORO]] * MPA : p->p0;
+  ev->dT = m->idx[CPL_MECH_THERMAL] >= 0 ? y[m->idx[CPL_MECH_THERMAL]] : 0;
+  ev->T = p->T_res + ev->dT;
+  ev->shmin = p->shmin0 + m->A * (ev->p_res - p->p0) +
+              p->rock_E * p->alpha_T * ev->dT / (1 - p->rock_nu) * p->thermal_factor;
+  ev->stress = fmax(0.0, ev->shmin - ph->p_fluid);
+  ev->s_ratio = 1;
+  if (m->idx[CPL_MECH_CORROSION] >= 0) {
+    double q = fmax(0.0, y[m->idx[CPL_MECH_CORROSION]]);
+    double s = exp(-q / (m->pp.sc_n - 2)); /* s = u^(1/(n-2)), u = e^-q */
+    ev->s_ratio = p->sc_floor + (1 - p->sc_floor) * fmin(s, 1.0);
+  }
+  ev->sigma0_eff = m->pp.sigma0 * ev->s_ratio;
+  int r = m->resp.fn(m->resp.ud, &m->pp, ev->stress, ev->sigma0_eff, &ev->eq);
+  if (r != 0) return r;
+  if (p->response_z != 0) {
+    ev->eq.permeability *= fmax(1e-3, 1 + p->response_z * ev->eq.k_rel_err);
+    ev->eq.strain = fmax(0.0, ev->eq.strain - p->response_z * ev->eq.strain_err);
+  }
+  double strain = ev->eq.strain, extra = 0;
+  if (m->idx[CPL_MECH_CREEP] >= 0) {
+    strain = y[m->idx[CPL_MECH_CREEP]] + y[m->idx[CPL_MECH_CREEP] + 1];
+    extra = strain - ev->eq.strain;
+  }
+  if (m->idx[CPL_MECH_DISSOLVE] >= 0) {
+    strain += y[m->idx[CPL_MECH_DISSOLVE]];
+    extra += y[m->idx[CPL_MECH_DISSOLVE]];
+  }
+  ev->strain = strain;
+  ev->embed = m->idx[CPL_MECH_EMBED] >= 0 ? y[m->idx[CPL_MECH_EMBED]] * 1e-6 : 0;
+  ev->width = fmax(0.0, m->w0 * (1 - strain) - 2 * ev->embed);
+  ev->perm = ev->eq.permeability;
+  if (extra != 0) {
+    /* Kozeny-Carman correction for compaction beyond the response's equilibrium:
+     * e = e_eq - (1 + e_eq)/(1 - strain_eq) * extra. */
+    double e_eq = ev->eq.void_ratio;
+    double e = e_eq - (1 + e_eq) / fmax(1 - ev->eq.strain, 1e-3) * extra;
+    const double emin = 0.01, h = 0.002;
+    double de = (e - emin) / h;
+    e = de > 40 ? e : emin + h * log1p(exp(de));
+    ev->perm *= (e * e * e / (1 + e)) / (e_eq * e_eq * e_eq / (1 + e_eq));
+  }
+  ev->perm = fmax(0.0, ev->perm);
+  ev->cond = ev->perm * ev->width;
+  return isfinite(ev->cond) ? 0 : -1;
+}
+
+static int model_rhs(double t, const double *y, double *f, void *ud)
+{
+  cpl_model *m = ud;
+  const cpl_model_params *p = &m->p;
+  const cpl_phase *ph = &p->phases[m->phase];
+  for (int i = 0; i < m->n; i++)
+    if (!isfinite(y[i])) return -1;
+  cpl_eval ev;
+  int r = cpl_model_eval(m, m->phase, t, y, &ev);
+  if (r != 0) return r;
+  f[0] = ev.cond / m->cref;
+  int k;
+  if ((k = m->idx[CPL_MECH_PORO]) >= 0) f[k] = (ph->p_fluid / MPA - y[k]) / p->tau_p;
+  if ((k = m->idx[CPL_MECH_THERMAL]) >= 0) f[k] = (ph->T_fluid - p->T_res - y[k]) / p->tau_T;
+  if ((k = m->idx[CPL_MECH_CREEP]) >= 0) {
+    double d = ev.eq.strain - y[k];
+    f[k] = (d >= 0 ? d : p->creep_recover * d) / p->creep_tau_r;
+    double C = p->creep_c * ev.eq.strain;
+    f[k + 1] = C > 1e-14 ? C / p->creep_tau_c * exp(-fmax(y[k + 1], 0.0) / C) : 0;
+  }
+  if ((k = m->idx[CPL_MECH_CORROSION]) >= 0) {
+    double rr = p->sc_beta * ev.stress / m->ss0;
+    double rate = 0;
+    if (rr > 0) {
+      double lf = m->pp.sc_n * log(rr) - m->pp.sc_Ea / R_GAS * (1 / ev.T - 1 / p->sc_T_ref);
+      rate = exp(fmin(lf, log(p->sc_rate_cap))) / p->sc_t_ref;
+    }
+    /* q = -ln u: dq/dt = (du/dt)/(-u) with du/dt = -rate u/(u + U_FLOOR), braked
+     * smoothly where s = e^(-q/(n-2)) reaches 1e-6 (the strength is at its floor). */
+    double q = fmax(y[k], 0.0);
+    double qmax = (m->pp.sc_n - 2) * log(1e6);
+    double b = q / qmax;
+    f[k] = rate / (exp(-q) + U_FLOOR) * fmax(0.0, 1 - b * b * b * b);
+  }
+  if ((k = m->idx[CPL_MECH_EMBED]) >= 0) {
+    double target = p->emb_factor * cpl_hertz_embedment(p, &m->pp, ev.stress) * 1e6;
+    f[k] = fmax(0.0, target - y[k]) / p->emb_tau; /* plastic: no recovery on unloading */
+  }
+  if ((k = m->idx[CPL_MECH_DISSOLVE]) >= 0) {
+    double dr = p->ps_d_ref / m->pp.diameter;
+    f[k] = p->ps_rate * m->pp.ps_factor * (ev.stress / p->ps_sigma_ref) * dr * dr * dr *
+           arrhenius(p->ps_Ea, ev.T, p->ps_T_ref) * (1 - y[k] / p->ps_max);
+  }
+  for (int i = 0; i < m->n; i++)
+    if (!isfinite(f[i])) return -1;
+  return 0;
+}
+
+static int model_root(double t, const double *y, double *g, void *ud)
+{
+  cpl_model *m = ud;
+  cpl_eval ev;
+  int r = cpl_model_eval(m, m->phase, t, y, &ev);
+  if (r != 0) return r;
+  g[0] = ev.cond / m->p.threshold - 1;
+  return 0;
+}
+
+#define REQ(cond, ...)                                                                               \
+  do {                                                                                               \
+    if (!(cond)) return pc_raise(ctx, PC_ERR_INVALID, __VA_ARGS__);                                  \
+  } while (0)
+
+static pc_status validate(pc_ctx *ctx, const cpl_model_params *p, const cpl_proppant *pp)
+{
+  const char *nm = pp->name;
+  REQ(pp->diameter > 0 && pp->diameter < 0.1, "proppant '%s': diameter = %g m (allowed: 0 < d < 0.1 m)", nm,
+      pp->diameter);
+  REQ(pp->sigma0 > 0, "proppant '%s': strength sigma0 = %g Pa (must be > 0)", nm, pp->sigma0);
+  REQ(pp->d_ref > 0, "proppant '%s': d_ref = %g m (must be > 0)", nm, pp->d_ref);
+  REQ(pp->weibull_m >= 0.5 && pp->weibull_m <= 100, "proppant '%s': weibull_m = %g (allowed: 0.5-100)", nm,
+      pp->weibull_m);
+  REQ(pp->density > 0, "proppant '%s': density = %g kg/m^3 (must be > 0)", nm, pp->density);
+  REQ(pp->e0 > 0.05 && pp->e0 < 3, "proppant '%s': e0 = %g (allowed: 0.05-3)", nm, pp->e0);
+  REQ(pp->grain_E > 0 && pp->grain_nu > -1 && pp->grain_nu < 0.5,
+      "proppant '%s': grain E = %g Pa, nu = %g (need E > 0, -1 < nu < 0.5)", nm, pp->grain_E, pp->grain_nu);
+  if (p->on[CPL_MECH_CORROSION]) {
+    REQ(pp->sc_n > 2 && pp->sc_n <= 500, "proppant '%s': stress-corrosion n = %g (allowed: 2 < n <= 500)", nm,
+        pp->sc_n);
+    REQ(pp->sc_Ea >= 0, "proppant '%s': stress-corrosion Ea = %g J/mol (must be >= 0)", nm, pp->sc_Ea);
+  }
+  REQ(pp->ps_factor >= 0, "proppant '%s': ps_factor = %g (must be >= 0)", nm, pp->ps_factor);
+  REQ(p->shmin0 >= 0 && p->shmin0 < 1e9, "site.shmin = %g Pa (allowed: 0-1 GPa)", p->shmin0);
+  REQ(p->p0 >= 0, "site.pore_pressure = %g Pa (must be >= 0)", p->p0);
+  REQ(p->T_res > 0 && p->T_res < 1000, "site.temperature = %g K (allowed: 0-1000 K)", p->T_res);
+  REQ(p->rock_E > 0, "rock.E = %g Pa (must be > 0)", p->rock_E);
+  REQ(p->rock_nu > -1 && p->rock_nu < 0.5, "rock.nu = %g (allowed: -1 < nu < 0.5)", p->rock_nu);
+  REQ(p->biot >= 0 && p->biot <= 1, "rock.biot = %g (allowed: 0-1)", p->biot);
+  REQ(p->thermal_factor >= 0 && p->thermal_factor <= 1, "mechanisms.thermal.factor = %g (allowed: 0-1)",
+      p->thermal_factor);
+  REQ(p->concentration > 0, "fracture.concentration = %g kg/m^2 (must be > 0)", p->concentration);
+  REQ(p->life > 0, "life = %g s (must be > 0)", p->life);
+  REQ(p->nphases >= 1 && p->nphases <= CPL_MAX_PHASES, "schedule: %d phases (allowed: 1-%d)", p->nphases,
+      CPL_MAX_PHASES);
+  for (int i = 0; i < p->nphases; i++) {
+    const cpl_phase *ph = &p->phases[i];
+    REQ(ph->duration > 0, "schedule[%d] '%s': duration = %g s (must be > 0)", i, ph->name, ph->duration);
+    REQ(ph->p_fluid >= 0, "schedule[%d] '%s': pressure = %g Pa (must be >= 0)", i, ph->name, ph->p_fluid);
+    REQ(ph->T_fluid > 0 && ph->T_fluid < 1000, "schedule[%d] '%s': temperature = %g K (allowed: 0-1000 K)", i,
+        ph->name, ph->T_fluid);
+  }
+  REQ(p->rtol >= 1e-13 && p->rtol <= 0.1, "numerics.rtol = %g (allowed: 1e-13 - 0.1)", p->rtol);
+  if (p->on[CPL_MECH_PORO]) REQ(p->tau_p > 0, "mechanisms.poroelastic.tau = %g s (must be > 0)", p->tau_p);
+  if (p->on[CPL_MECH_THERMAL]) REQ(p->tau_T > 0, "mechanisms.thermal.tau = %g s (must be > 0)", p->tau_T);
+  if (p->on[CPL_MECH_CREEP])
+    REQ(p->creep_tau_r > 0 && p->creep_tau_c > 0 && p->creep_c >= 0 && p->creep_recover >= 0 &&
+            p->creep_recover <= 1,
+        "mechanisms.creep: tau_r = %g s, tau_c = %g s, c = %g, recover = %g (need tau > 0, c >= 0, 0 <= recover <= 1)",
+        p->creep_tau_r, p->creep_tau_c, p->creep_c, p->creep_recover);
+  if (p->on[CPL_MECH_CORROSION])
+    REQ(p->sc_t_ref > 0 && p->sc_T_ref > 0 && p->sc_beta > 0 && p->sc_floor > 0 && p->sc_floor <= 1 &&
+            p->sc_rate_cap >= 1,
+        "mechanisms.corrosion: t_ref = %g s, T_ref = %g K, beta = %g, floor = %g, rate_cap = %g (need > 0, 0 < floor <= 1, cap >= 1)",
+        p->sc_t_ref, p->sc_T_ref, p->sc_beta, p->sc_floor, p->sc_rate_cap);
+  if (p->on[CPL_MECH_EMBED])
+    REQ(p->emb_tau > 0 && p->emb_factor >= 0, "mechanisms.embedment: tau = %g s, factor = %g (need tau > 0, factor >= 0)",
+        p->emb_tau, p->emb_factor);
+  if (p->on[CPL_MECH_DISSOLVE])
+    REQ(p->ps_rate >= 0 && p->ps_T_ref > 0 && p->ps_sigma_ref > 0 && p->ps_d_ref > 0 && p->ps_max > 0 &&
+            p->ps_max < 1,
+        "mechanisms.dissolution: rate = %g 1/s, T_ref = %g K, sigma_ref = %g Pa, d_ref = %g m, max = %g (need > 0, max < 1)",
+        p->ps_rate, p->ps_T_ref, p->ps_sigma_ref, p->ps_d_ref, p->ps_max);
+  return PC_OK;
+}
+
+pc_status cpl_model_create(pc_ctx *ctx, const cpl_model_params *p, const cpl_proppant *pp,
+                           const cpl_response *resp, cpl_model **out)
+{
+  *out = NULL;
+  if (!resp || !resp->fn) return pc_raise(ctx, PC_ERR_INVALID, "model: no pack response");
+  PC_TRY(validate(ctx, p, pp));
+  cpl_model *m = pc_calloc(ctx, 1, sizeof *m);
+  if (!m) return PC_ERR_NOMEM;
+  m->ctx = ctx;
+  m->p = *p;
+  m->pp = *pp;
+  m->resp = *resp;
+  m->n = 1; /* the conductivity integral */
+  for (int i = 0; i < CPL_NMECH; i++) {
+    m->idx[i] = -1;
+    if (p->on[i]) {
+      m->idx[i] = m->n;
+      m->n += mechs[i].nstate;
+    }
+  }
+  m->A = cpl_stress_path(p);
+  m->w0 = cpl_initial_width(p, pp);
+  m->ss0 = cpl_size_strength(pp, pp->sigma0);
+  /* Phases: cut at the life, last one extended to it. */
+  double t = 0;
+  m->nph = 0;
+  for (int i = 0; i < p->nphases && t < p->life; i++) {
+    m->tphase[m->nph++] = t;
+    t += p->phases[i].duration;
+  }
+  m->tphase[m->nph] = p->life;
+  *out = m;
+  return PC_OK;
+}
+
+void cpl_model_destroy(cpl_model **mp)
+{
+  if (!mp || !*mp) return;
+  pc_free((*mp)->ctx, *mp, sizeof **mp);
+  *mp = NULL;
+}
+
+void cpl_result_free(pc_ctx *ctx, cpl_result *r)
+{
+  if (!r) return;
+  pc_free(ctx, r->traj, r->ntraj * CPL_TRAJ_NCOL * sizeof(double));
+  r->traj = NULL;
+  r->ntraj = 0;
+}
+
+static void record(const cpl_model *m, const cpl_eval *ev, double integral, double *row)
+{
+  double v[CPL_TRAJ_NCOL] = {ev->t,     (double)m->phase, ev->p_fluid, ev->p_res,  ev->T,
+                             ev->shmin, ev->stress,       ev->s_ratio, ev->strain, ev->embed,
+                             ev->width, ev->perm,         ev->cond,    integral * m->cref};
+  memcpy(row, v, sizeof v);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+pc_status cpl_model_run(cpl_model *m, cpl_result *res)
+{
+  pc_ctx *ctx = m->ctx;
+  const cpl_model_params *p = &m->p;
+  memset(res, 0, sizeof *res);
+  double t0wall = pc_now();
+  res->t_threshold = INFINITY;
+  res->w0 = m->w0;
+  res->nstate = m->n;
+  for (int k = 0; k < CPL_NREPORT; k++) res->cond[k] = res->perm[k] = res->width[k] = res->stress[k] = NAN;
+  int n = m->n;
+  double y[1 + 8], atol[1 + 8], cons[1 + 8];
+  /* initial state */
+  m->phase = 0;
+  y[0] = 0;
+  {
+    double tmp[1 + 8] = {0};
+    if (m->idx[CPL_MECH_PORO] >= 0) tmp[m->idx[CPL_MECH_PORO]] = p->p0 / MPA;
+    cpl_eval ev;
+    int r = cpl_model_eval(m, 0, 0, tmp, &ev);
+    if (r != 0)
+      return pc_raise(ctx, r > 0 ? PC_ERR_OUT_OF_DOMAIN : PC_ERR_NUMERIC,
+                      "candidate '%s': the pack response (%s) %s at the initial stress %.4g MPa, sigma0 %.4g MPa",
+                      m->pp.name, m->resp.name ? m->resp.name : "?", r > 0 ? "is outside its domain" : "failed",
+                      ev.stress / MPA, ev.sigma0_eff / MPA);
+    if (m->idx[CPL_MECH_CREEP] >= 0) tmp[m->idx[CPL_MECH_CREEP]] = ev.eq.strain;
+    if (m->idx[CPL_MECH_EMBED] >= 0) tmp[m->idx[CPL_MECH_EMBED]] = cpl_hertz_embedment(p, &m->pp, ev.stress) * 1e6;
+    memcpy(y, tmp, sizeof tmp);
+    r = cpl_model_eval(m, 0, 0, y, &ev);
+    res->cond0 = ev.cond;
+    /* Scale of the integral: the larger of C(0) and the threshold keeps it O(t). */
+    m->cref = fmax(fmax(ev.cond, p->threshold), 1e-30);
+  }
+  atol[0] = p->rtol * 3600;
+  cons[0] = 1;
+  for (int i = 0; i < CPL_NMECH; i++) {
+    int k = m->idx[i];
+    if (k < 0) continue;
+    for (int j = 0; j < mechs[i].nstate; j++) {
+      atol[k + j] = p->rtol * mechs[i].typical[j];
+      cons[k + j] = mechs[i].constraint[j];
+    }
+  }
+  /* output times: report times, log-spaced trajectory, phase ends */
+  int nout_max = CPL_NREPORT + (p->ntraj > 0 ? p->ntraj : 0) + m->nph + 2;
+  double *tout = pc_malloc(ctx, (size_t)nout_max * sizeof(double));
+  if (!tout) return PC_ERR_NOMEM;
+  int nout = 0;
+  for (int k = 0; k < CPL_NREPORT; k++)
+    if (cpl_report_times[k] <= p->life * (1 + 1e-12)) tout[nout++] = fmin(cpl_report_times[k], p->life);
+  double tfirst = fmin(60.0, p->life / 100);
+  for (int k = 0; k < p->ntraj; k++)
+    tout[nout++] = p->ntraj > 1 ? tfirst * pow(p->life / tfirst, (double)k / (p->ntraj - 1)) : p->life;
+  for (int k = 1; k <= m->nph; k++) tout[nout++] = m->tphase[k];
+  qsort(tout, (size_t)nout, sizeof(double), cmp_double);
+  int nu = 0;
+  for (int k = 0; k < nout; k++)
+    if (tout[k] > 0 && (nu == 0 || tout[k] > tout[nu - 1] * (1 + 1e-12))) tout[nu++] = tout[k];
+  nout = nu;
+  size_t nrow = (size_t)nout + 1;
+  res->traj = pc_calloc(ctx, nrow * CPL_TRAJ_NCOL, sizeof(double));
+  if (!res->traj) {
+    pc_free(ctx, tout, (size_t)nout_max * sizeof(double));
+    return PC_ERR_NOMEM;
+  }
+  res->ntraj = 0;
+  {
+    cpl_eval ev;
+    cpl_model_eval(m, 0, 0, y, &ev);
+    record(m, &ev, 0, res->traj);
+    res->ntraj = 1;
+    res->min_width = ev.width;
+  }
+  cpl_ode_params op = {.type = cpl_ode_type_find(p->method ? p->method : "cvode-bdf"),
+                       .n = n,
+                       .rhs = model_rhs,
+                       .ud = m,
+                       .rtol = p->rtol,
+                       .atolv = atol,
+                       .lband = -1,
+                       .uband = -1,
+                       .constraints = cons,
+                       .nroots = p->threshold > 0 ? 1 : 0,
+                       .root = model_root,
+                       .root_direction = (const int[]){-1},
+                       .max_steps = 50000,
+                       .tstop = m->tphase[1],
+                       .tstop_set = 1};
+  pc_status s = PC_OK;
+  if (!op.type) {
+    s = pc_raise(ctx, PC_ERR_INVALID, "numerics.method = '%s' (allowed: cvode-bdf, cvode-adams)", p->method);
+    goto out;
+  }
+  int is_cvode = strncmp(cpl_ode_type_name(op.type), "cvode", 5) == 0;
+  if (!is_cvode) {
+    op.nroots = 0; /* GSL methods (bench only): no roots; threshold from the trajectory */
+    op.tstop_set = 0;
+  }
+  cpl_ode *ode = NULL;
+  s = cpl_ode_create(ctx, &op, 0, y, &ode);
+  if (s != PC_OK) goto out;
+  int ko = 0;
+  int rep = 0;
+  double tcur = 0;
+  for (int ph = 0; ph < m->nph && s == PC_OK; ph++) {
+    m->phase = ph;
+    double tend = m->tphase[ph + 1];
+    if (ph > 0) {
+      if (is_cvode) cpl_ode_set_tstop(ode, tend);
+      s = cpl_ode_reinit(ode, tcur, y);
+      if (s != PC_OK) break;
+    }
+    while (ko < nout && tout[ko] <= tend * (1 + 1e-12) && s == PC_OK) {
+      double target = fmin(tout[ko], tend);
+      int root = 0;
+      s = cpl_ode_advance(ode, target, &tcur, y, &root);
+      if (s != PC_OK) break;
+      cpl_eval ev;
+      cpl_model_eval(m, ph, tcur, y, &ev);
+      if (root) {
+        int info[1];
+        cpl_ode_root_info(ode, info);
+        if (info[0] < 0 && !isfinite(res->t_threshold)) res->t_threshold = tcur;
+        cpl_ode_roots_off(ode); /* only the first crossing is wanted */
+        continue;
+      }
+      if (!is_cvode && p->threshold > 0 && !isfinite(res->t_threshold) && ev.cond < p->threshold)
+        res->t_threshold = tcur; /* resolution of the output grid only */
+      res->min_width = fmin(res->min_width, ev.width);
+      record(m, &ev, y[0], res->traj + res->ntraj * CPL_TRAJ_NCOL);
+      res->ntraj++;
+      while (rep < CPL_NREPORT && cpl_report_times[rep] <= tcur * (1 + 1e-9)) {
+        if (fabs(cpl_report_times[rep] - tcur) <= 1e-9 * tcur) {
+          res->cond[rep] = ev.cond;
+          res->perm[rep] = ev.perm;
+          res->width[rep] = ev.width;
+          res->stress[rep] = ev.stress;
+        }
+        rep++;
+      }
+      ko++;
+    }
+  }
+  if (s == PC_OK) {
+    cpl_eval ev;
+    cpl_model_eval(m, m->nph - 1, tcur, y, &ev);
+    res->cond_end = ev.cond;
+    res->cond_mean = y[0] * m->cref / p->life;
+    res->impedance_end = ev.cond > 0 ? p->mu * p->flow_length / (ev.cond * p->flow_height) : INFINITY;
+    /* the threshold at t = 0 itself */
+    if (p->threshold > 0 && res->cond0 < p->threshold) res->t_threshold = 0;
+  } else {
+    char msg[PC_MSG_MAX];
+    snprintf(msg, sizeof msg, "%s", ctx->msg);
+    pc_raise(ctx, s, "candidate '%s': %s", m->pp.name, msg);
+  }
+  cpl_ode_get_stats(ode, &res->stats);
+  cpl_ode_destroy(&ode);
+out:
+  pc_free(ctx, tout, (size_t)nout_max * sizeof(double));
+  res->wall = pc_now() - t0wall;
+  return s;
+}

@@ -1,0 +1,371 @@
+/* test_model.c - the closure-stress / conductivity model against closed
+ * forms: with the time-dependent mechanisms off C = K w exactly; creep
+ * follows its log-time law; the poroelastic and thermal stress changes match
+ * A dp and E a dT/(1-nu) f; Charles' static-fatigue law; a threshold root is
+ * found at the analytic crossing time; the analytic pack response against
+ * the published CARBOHSP 20/40 bauxite table (FORGE.md). */
+/* pc-test-cases: all_off_exact state_layout creep_log_law poroelastic_path thermal_stress corrosion_lifetime root_crossing analytic_vs_carbo bad_inputs */
+#include <math.h>
+#include <string.h>
+
+#include "cpl_model.h"
+#include "pc_test.h"
+
+#define MPA 1e6
+#define DAY 86400.0
+#define YEAR (365.25 * DAY)
+
+static const cpl_proppant test_pp = {"test sand", "white sand", "30/50", 0.413e-3, 38.7e6, 0.5e-3, 3.7,
+                                     2650, 0.78, 82e9, 0.18, 23.5, 47.5e3, 1.0};
+
+/* Everything off, one phase at constant fluid pressure, tight tolerance. */
+static void base_params(cpl_model_params *p, double p_fluid, double duration)
+{
+  cpl_model_defaults(p);
+  for (int i = 0; i < CPL_NMECH; i++) p->on[i] = 0;
+  p->nphases = 1;
+  p->phases[0] = (cpl_phase){"hold", duration, p_fluid, 213.7 + 273.15};
+  p->life = duration;
+  p->rtol = 1e-9;
+  p->threshold = 0;
+  p->ntraj = 40;
+}
+
+static int run(pc_ctx *ctx, const cpl_model_params *p, const cpl_proppant *pp, cpl_analytic_params *a,
+               cpl_result *res)
+{
+  cpl_analytic_defaults(a);
+  cpl_response r = {cpl_response_analytic, a, "analytic"};
+  cpl_model *m = NULL;
+  memset(res, 0, sizeof *res);
+  if (cpl_model_create(ctx, p, pp, &r, &m) != PC_OK) {
+    fprintf(stderr, "  create: %s\n", ctx->msg);
+    return 1;
+  }
+  pc_status s = cpl_model_run(m, res);
+  if (s != PC_OK) fprintf(stderr, "  run: %s\n", ctx->msg);
+  cpl_model_destroy(&m);
+  return s == PC_OK ? 0 : 1;
+}
+
+#define COL(res, i, c) ((res).traj[(size_t)(i) * CPL_TRAJ_NCOL + (c)])
+enum { C_T = 0, C_PHASE, C_PF, C_PRES, C_TFACE, C_SHMIN, C_STRESS, C_SRATIO, C_STRAIN, C_EMBED, C_WIDTH,
+       C_PERM, C_COND, C_INT };
+
+static int all_off_exact(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  cpl_model_params p;
+  base_params(&p, 16.25 * MPA, 3.3 * YEAR);
+  cpl_analytic_params a;
+  cpl_result res;
+  CHECK(run(&ctx, &p, &test_pp, &a, &res) == 0, "run");
+  double stress = p.shmin0 - 16.25 * MPA;
+  cpl_pack_state eq;
+  CHECK(cpl_response_analytic(&a, &test_pp, stress, test_pp.sigma0, &eq) == 0, "response");
+  double c = eq.permeability * cpl_initial_width(&p, &test_pp) * (1 - eq.strain);
+  CHECK(res.nstate == 1, "only the conductivity integral: %d states", res.nstate);
+  CHECK(res.ntraj > 10, "trajectory rows %zu", res.ntraj);
+  for (size_t i = 0; i < res.ntraj; i++) {
+    CHECK(COL(res, i, C_COND) == c, "C = K w exactly at t = %g: %.17g vs %.17g", COL(res, i, C_T),
+          COL(res, i, C_COND), c);
+    CHECK(COL(res, i, C_STRESS) == stress, "constant stress");
+  }
+  CHECK(res.cond[0] == c && res.cond[2] == c, "report times");
+  CHECK(isnan(res.cond[4]), "20 y lies past the 3.3 y life");
+  CHECK_REL(res.cond_mean, c, 1e-8); /* the integral of a constant */
+  cpl_result_free(&ctx, &res);
+  return PC_TEST_RESULT;
+}
+
+/* Mechanisms that are off have no state; each on adds its own. */
+static int state_layout(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  cpl_model_params p;
+  base_params(&p, 20 * MPA, DAY);
+  cpl_analytic_params a;
+  cpl_analytic_defaults(&a);
+  cpl_response r = {cpl_response_analytic, &a, "analytic"};
+  int expect = 1;
+  for (int i = 0; i < CPL_NMECH; i++) {
+    const cpl_mech *mech = cpl_mech_at(i);
+    CHECK(mech && cpl_mech_find(mech->name) == mech, "found by name");
+    p.on[i] = 1;
+    expect += mech->nstate;
+    cpl_model *m = NULL;
+    CHECK(cpl_model_create(&ctx, &p, &test_pp, &r, &m) == PC_OK, "%s", ctx.msg);
+    CHECK(cpl_model_nstate(m) == expect, "%d states with %s on", cpl_model_nstate(m), mech->name);
+    CHECK(cpl_model_state_index(m, (cpl_mech_id)i) == expect - mech->nstate, "index of %s", mech->name);
+    cpl_model_destroy(&m);
+    p.on[i] = 0;
+    expect = 1;
+  }
+  CHECK(cpl_mech_find("magic") == NULL, "unknown mechanism");
+  return PC_TEST_RESULT;
+}
+
+/* Creep only: a first phase with the fracture held open (s' = 0), then a
+ * constant stress from t1. Closed form for t > t1:
+ *   e_p = e_eq (1 - exp(-(t - t1)/tau_r)),  e_c = c e_eq ln(1 + (t - t1)/tau_c). */
+static int creep_log_law(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  cpl_model_params p;
+  base_params(&p, 17.3 * MPA, 2.7 * YEAR);
+  p.nphases = 2;
+  p.phases[0] = (cpl_phase){"open", 3600, 45 * MPA, 300 + 273.15};
+  p.phases[1] = (cpl_phase){"hold", 10 * YEAR, 17.3 * MPA, 300 + 273.15};
+  p.on[CPL_MECH_CREEP] = 1;
+  p.creep_tau_r = 745;
+  p.creep_tau_c = 5120;
+  p.creep_c = 0.037;
+  p.rtol = 1e-9;
+  p.ntraj = 80;
+  cpl_analytic_params a;
+  cpl_result res;
+  CHECK(run(&ctx, &p, &test_pp, &a, &res) == 0, "run");
+  cpl_pack_state eq;
+  cpl_response_analytic(&a, &test_pp, p.shmin0 - 17.3 * MPA, test_pp.sigma0, &eq);
+  int checked = 0;
+  for (size_t i = 0; i < res.ntraj; i++) {
+    double t = COL(res, i, C_T);
+    if (t <= 3600) {
+      CHECK_ABS(COL(res, i, C_STRAIN), 0.0, 1e-12);
+      continue;
+    }
+    double dt = t - 3600;
+    double ep = eq.strain * (1 - exp(-dt / p.creep_tau_r));
+    double ec = p.creep_c * eq.strain * log1p(dt / p.creep_tau_c);
+    CHECK(fabs(COL(res, i, C_STRAIN) - (ep + ec)) <= 1e-6 * (ep + ec) + 1e-9,
+          "t = %g: strain %.10g, closed form %.10g", t, COL(res, i, C_STRAIN), ep + ec);
+    checked++;
+  }
+  CHECK(checked > 40, "%d points", checked);
+  cpl_result_free(&ctx, &res);
+  return PC_TEST_RESULT;
+}
+
+/* Poroelastic only: p_r = p_f + (p0 - p_f) e^(-t/tau_p), Shmin = Shmin0 + A (p_r - p0),
+ * A = a_B (1-2nu)/(1-nu). */
+static int poroelastic_path(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  cpl_model_params p;
+  base_params(&p, 14.9 * MPA, 400 * DAY);
+  p.on[CPL_MECH_PORO] = 1;
+  p.biot = 0.47;
+  p.rock_nu = 0.27;
+  p.tau_p = 13.3 * DAY;
+  CHECK_REL(cpl_stress_path(&p), 0.47 * (1 - 0.54) / (1 - 0.27), 1e-15);
+  cpl_analytic_params a;
+  cpl_result res;
+  CHECK(run(&ctx, &p, &test_pp, &a, &res) == 0, "run");
+  double A = 0.47 * 0.46 / 0.73;
+  for (size_t i = 0; i < res.ntraj; i++) {
+    double t = COL(res, i, C_T);
+    double pr = 14.9 * MPA + (p.p0 - 14.9 * MPA) * exp(-t / p.tau_p);
+    double sh = p.shmin0 + A * (pr - p.p0);
+    CHECK_ABS(COL(res, i, C_PRES), pr, 1e-6 * MPA);
+    CHECK_ABS(COL(res, i, C_SHMIN), sh, 1e-6 * MPA);
+    CHECK_ABS(COL(res, i, C_STRESS), sh - 14.9 * MPA, 1e-6 * MPA);
+  }
+  cpl_result_free(&ctx, &res);
+  return PC_TEST_RESULT;
+}
+
+/* Thermal only: dT = (T_f - T_res)(1 - e^(-t/tau_T)), dShmin = E a_T dT/(1-nu) f
+ * (negative on cooling). With a 180 K cooling and lab expansion the faces unload. */
+static int thermal_stress(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  cpl_model_params p;
+  base_params(&p, 21.1 * MPA, 2 * YEAR);
+  p.on[CPL_MECH_THERMAL] = 1;
+  p.T_res = 226.4 + 273.15;
+  p.phases[0].T_fluid = 46.4 + 273.15;
+  p.alpha_T = 7.3e-6;
+  p.rock_E = 57.2e9;
+  p.rock_nu = 0.285;
+  p.thermal_factor = 0.37;
+  p.tau_T = 41 * DAY;
+  cpl_analytic_params a;
+  cpl_result res;
+  CHECK(run(&ctx, &p, &test_pp, &a, &res) == 0, "run");
+  int zero = 0;
+  for (size_t i = 0; i < res.ntraj; i++) {
+    double t = COL(res, i, C_T);
+    double dT = -180.0 * (-expm1(-t / p.tau_T));
+    double dS = 57.2e9 * 7.3e-6 * dT / (1 - 0.285) * 0.37;
+    CHECK_ABS(COL(res, i, C_TFACE), p.T_res + dT, 1e-6);
+    CHECK_ABS(COL(res, i, C_SHMIN), p.shmin0 + dS, 1e-3 * MPA * 1e-3);
+    double s = fmax(0.0, p.shmin0 + dS - 21.1 * MPA);
+    CHECK_ABS(COL(res, i, C_STRESS), s, 1e-6 * MPA);
+    if (s == 0) zero++;
+  }
+  /* the full cooling unloads the pack: E a dT f/(1-nu) = 97 MPa * 0.37 > s'(0) = 21.4 MPa */
+  CHECK(zero > 0, "the faces cool enough to take the load off the pack");
+  cpl_result_free(&ctx, &res);
+  return PC_TEST_RESULT;
+}
+
+/* Corrosion only, constant stress and temperature: u = s^(n-2) = 1 - t/t_f,
+ * t_f = t_ref (s_s/(beta s'))^n exp(Ea/R (1/T - 1/T_ref)). */
+static int corrosion_lifetime(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  for (int k = 0; k < 2; k++) {
+    cpl_model_params p;
+    double pf = k == 0 ? 19.5 * MPA : 21.5 * MPA;
+    base_params(&p, pf, 30 * YEAR);
+    p.on[CPL_MECH_CORROSION] = 1;
+    p.T_res = 213.7 + 273.15;
+    p.sc_floor = 0.35;
+    p.rtol = 1e-9;
+    p.ntraj = 300;
+    cpl_analytic_params a;
+    cpl_result res;
+    CHECK(run(&ctx, &p, &test_pp, &a, &res) == 0, "run");
+    double stress = p.shmin0 - pf;
+    double ss = cpl_size_strength(&test_pp, test_pp.sigma0);
+    double tf = p.sc_t_ref * pow(ss / (p.sc_beta * stress), test_pp.sc_n) *
+                exp(test_pp.sc_Ea / 8.314462618 * (1 / p.T_res - 1 / p.sc_T_ref));
+    fprintf(stderr, "  stress %.4g MPa: lifetime %.4g d\n", stress / MPA, tf / DAY);
+    CHECK(tf > 1 * DAY && tf < 30 * YEAR, "test set-up: lifetime %g s inside the run", tf);
+    int checked = 0;
+    for (size_t i = 0; i < res.ntraj; i++) {
+      double t = COL(res, i, C_T);
+      double u = 1 - t / tf;
+      if (u < 0.01) {
+        if (t > 1.01 * tf) CHECK_ABS(COL(res, i, C_SRATIO), p.sc_floor, 1e-3);
+        continue;
+      }
+      double s = p.sc_floor + (1 - p.sc_floor) * pow(u, 1 / (test_pp.sc_n - 2));
+      CHECK(fabs(COL(res, i, C_SRATIO) - s) <= 1e-5, "t = %g: strength ratio %.8g, Charles %.8g", t,
+            COL(res, i, C_SRATIO), s);
+      checked++;
+    }
+    CHECK(checked > 50, "%d points", checked);
+    cpl_result_free(&ctx, &res);
+  }
+  return PC_TEST_RESULT;
+}
+
+/* Embedment only at constant stress: d(t) = d_inf - (d_inf - d_0) e^(-t/tau), with
+ * d_0 the Hertz value and d_inf = factor d_0; C = K (w0 (1-e) - 2 d) crosses a
+ * threshold Cth at ts = -tau ln((d_inf - ds)/(d_inf - d_0)), ds = (w0 (1-e) - Cth / K)/2. */
+static int root_crossing(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  cpl_model_params p;
+  base_params(&p, 12.5 * MPA, 50 * DAY);
+  p.on[CPL_MECH_EMBED] = 1;
+  p.emb_factor = 7.5;
+  p.emb_tau = 3.7 * DAY;
+  p.rtol = 1e-8;
+  cpl_proppant pp = test_pp;
+  double stress = p.shmin0 - 12.5 * MPA;
+  cpl_analytic_params a;
+  cpl_analytic_defaults(&a);
+  cpl_pack_state eq;
+  cpl_response_analytic(&a, &pp, stress, pp.sigma0, &eq);
+  double d0 = cpl_hertz_embedment(&p, &pp, stress), dinf = 7.5 * d0;
+  double wp = cpl_initial_width(&p, &pp) * (1 - eq.strain);
+  double dstar = d0 + 0.613 * (dinf - d0);
+  p.threshold = eq.permeability * (wp - 2 * dstar);
+  double tstar = -p.emb_tau * log((dinf - dstar) / (dinf - d0));
+  cpl_result res;
+  CHECK(run(&ctx, &p, &pp, &a, &res) == 0, "run");
+  CHECK(isfinite(res.t_threshold), "root found");
+  CHECK_REL(res.t_threshold, tstar, 1e-5);
+  CHECK(res.stats.root_evals > 0, "root functions evaluated");
+  /* and the embedment itself: a few um into granite (FORGE.md) */
+  CHECK(d0 > 0.3e-6 && d0 < 10e-6, "Hertz embedment %g m", d0);
+  cpl_result_free(&ctx, &res);
+  /* never crossing: threshold below the asymptote */
+  p.threshold = eq.permeability * (wp - 2 * dinf) * 0.9;
+  CHECK(run(&ctx, &p, &pp, &a, &res) == 0, "run");
+  CHECK(isinf(res.t_threshold), "no crossing: %g", res.t_threshold);
+  cpl_result_free(&ctx, &res);
+  return PC_TEST_RESULT;
+}
+
+/* CARBOHSP 20/40 sintered bauxite (FORGE.md, 2 lb/ft^2, 250 F): pack
+ * permeability 540 ... 150 D from 2,000 to 14,000 psi. The analytic response
+ * is a calibrated low-fidelity estimate: each point within its stated error
+ * (30 %), and the drop over the range within 20 %. */
+static int analytic_vs_carbo(void)
+{
+  static const double psi[7] = {2000, 4000, 6000, 8000, 10000, 12000, 14000};
+  static const double darcy[7] = {540, 440, 370, 300, 245, 200, 150};
+  cpl_proppant bx = {"bauxite 20/40", "bauxite", "20/40", 0.73e-3, 160e6, 0.5e-3, 8, 3600, 0.8, 250e9, 0.2,
+                     60, 50e3, 0.05};
+  cpl_analytic_params a;
+  cpl_analytic_defaults(&a);
+  double k[7];
+  for (int i = 0; i < 7; i++) {
+    cpl_pack_state eq;
+    CHECK(cpl_response_analytic(&a, &bx, psi[i] * 6894.757, bx.sigma0, &eq) == 0, "response");
+    k[i] = eq.permeability / 9.869233e-13;
+    CHECK_REL(k[i], darcy[i], a.k_rel_err);
+    if (i > 0) CHECK(k[i] < k[i - 1], "monotone");
+  }
+  CHECK_REL(k[6] / k[0], 150.0 / 540.0, 0.2);
+  return PC_TEST_RESULT;
+}
+
+static int bad_inputs(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  cpl_model_params p;
+  base_params(&p, 20 * MPA, DAY);
+  cpl_analytic_params a;
+  cpl_analytic_defaults(&a);
+  cpl_response r = {cpl_response_analytic, &a, "analytic"};
+  cpl_model *m = NULL;
+  cpl_proppant pp = test_pp;
+  pp.diameter = -1e-3;
+  CHECK(cpl_model_create(&ctx, &p, &pp, &r, &m) == PC_ERR_INVALID && !m, "negative diameter");
+  CHECK(strstr(ctx.msg, "diameter") && strstr(ctx.msg, "test sand"), "names the input: %s", ctx.msg);
+  pp = test_pp;
+  pp.sc_n = 1.5;
+  p.on[CPL_MECH_CORROSION] = 1;
+  CHECK(cpl_model_create(&ctx, &p, &pp, &r, &m) == PC_ERR_INVALID, "n <= 2");
+  CHECK(strstr(ctx.msg, "stress-corrosion n") != NULL, "%s", ctx.msg);
+  p.on[CPL_MECH_CORROSION] = 0;
+  p.life = 0;
+  CHECK(cpl_model_create(&ctx, &p, &test_pp, &r, &m) == PC_ERR_INVALID, "life 0");
+  CHECK(strstr(ctx.msg, "life") != NULL, "%s", ctx.msg);
+  p.life = DAY;
+  p.phases[0].duration = -1;
+  CHECK(cpl_model_create(&ctx, &p, &test_pp, &r, &m) == PC_ERR_INVALID, "phase duration");
+  CHECK(strstr(ctx.msg, "schedule[0]") != NULL, "%s", ctx.msg);
+  p.phases[0].duration = DAY;
+  p.rtol = 0.5;
+  CHECK(cpl_model_create(&ctx, &p, &test_pp, &r, &m) == PC_ERR_INVALID, "rtol");
+  p.rtol = 1e-6;
+  CHECK(cpl_model_create(&ctx, &p, &test_pp, NULL, &m) == PC_ERR_INVALID, "no response");
+  cpl_model_destroy(&m);
+  cpl_model_destroy(NULL);
+  return PC_TEST_RESULT;
+}
+
+int main(int argc, char **argv)
+{
+  static const pc_test_case cases[] = {
+      {"all_off_exact", all_off_exact},       {"state_layout", state_layout},
+      {"creep_log_law", creep_log_law},       {"poroelastic_path", poroelastic_path},
+      {"thermal_stress", thermal_stress},     {"corrosion_lifetime", corrosion_lifetime},
+      {"root_crossing", root_crossing},       {"analytic_vs_carbo", analytic_vs_carbo},
+      {"bad_inputs", bad_inputs},
+  };
+  return pc_test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
+}
