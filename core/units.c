@@ -36,6 +36,7 @@ static const family families[] = {
     {"K", "", "a temperature", "temperature (e.g. K, degC, degF)", "'225 degC' or '437 degF'"},
     {"s", "", "a time", "time (e.g. s, min, h, day, year)", "'30 min' or '20 year'"},
     {"m/s", "m*s^-1", "a speed", "speed (e.g. m/s, mm/s, ft/s)", "'0.1 m/s'"},
+    {"m/s^2", "m*s^-2|m/s2", "an acceleration", "acceleration (e.g. m/s^2)", "'9.81 m/s^2'"},
     {"kg/m^3", "kg*m^-3", "a density", "density (e.g. kg/m^3, g/cm^3)",
      "'1200 kg/m^3' or '2.65 g/cm^3'"},
     {"1/K", "K^-1", "a thermal expansion coefficient", "per-temperature (e.g. 1/K)", "'6e-6 1/K'"},

@@ -129,6 +129,8 @@ static int rates_and_densities(void)
   pc_ctx_init(&ctx);
   pc_units *u = units_or_die(&ctx);
   CHECK_REL(q(u, "0.1 m/s", "m/s"), 0.1, 1e-15);
+  CHECK_REL(q(u, "32.174 ft/s^2", "m/s^2"), 32.174 * FT, 1e-15);
+  CHECK(fails_with(u, "9.81 m/s", "m/s^2", "is a speed (unit 'm/s'); expected an acceleration"), "speed for acceleration");
   CHECK_REL(q(u, "1200 kg/m^3", "kg/m^3"), 1200, 1e-15);
   CHECK_REL(q(u, "2.65 g/cm^3", "kg/m^3"), 2650, 1e-14);
   CHECK_REL(q(u, "80 kJ/mol", "J/mol"), 80000, 1e-15);

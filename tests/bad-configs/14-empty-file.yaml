@@ -1,0 +1,1 @@
+# expect: the config is empty
