@@ -33,6 +33,21 @@ static void mcd_grad(const double *th, double x, double *g)
   g[2] = th[1] * L / n - th[1] * s * lx;
 }
 
+static double mcd_eval(const double *th, double x, double *g)
+{
+  if (x <= 0) {
+    g[0] = g[1] = g[2] = 0;
+    return 0.0;
+  }
+  double n = exp(th[2]), lx = log(x) - th[0], u = n * lx;
+  double eu = exp(-fabs(u));
+  double L = (u > 0 ? u : 0) + log1p(eu), s = u >= 0 ? 1.0 / (1.0 + eu) : eu / (1.0 + eu);
+  g[0] = th[1] * s;
+  g[1] = -L / n;
+  g[2] = th[1] * L / n - th[1] * s * lx;
+  return -(th[1] / n) * L;
+}
+
 static int mcd_starts(size_t n, const double *x, const double *z, double st[][SUR_MAX_PARAM])
 {
   /* high-stress slope from the last third; yield where the asymptote meets 0 */
@@ -62,6 +77,12 @@ static void mce_grad(const double *th, double x, double *g)
   mcd_grad(th, x, g);
   g[3] = -x;
 }
+static double mce_eval(const double *th, double x, double *g)
+{
+  double v = mcd_eval(th, x, g);
+  g[3] = -x;
+  return v - th[3] * x;
+}
 static int mce_starts(size_t n, const double *x, const double *z, double st[][SUR_MAX_PARAM])
 {
   int k = mcd_starts(n, x, z, st);
@@ -74,9 +95,9 @@ static const char *const mce_names[] = {"ln_yield", "kappa", "ln_n", "elastic_a"
 
 static const sur_form forms[] = {
     {"mcdowell", "e/e0 = (1+(x/y)^n)^(-kappa/n), x = sigma/sigma0", 3, mcd_names, mcd_ln, mcd_grad,
-     mcd_starts},
+     mcd_eval, mcd_starts},
     {"mcdowell_elastic", "e/e0 = exp(-a x) (1+(x/y)^n)^(-kappa/n)", 4, mce_names, mce_ln, mce_grad,
-     mce_starts},
+     mce_eval, mce_starts},
 };
 #define NFORMS ((int)(sizeof forms / sizeof forms[0]))
 

@@ -14,6 +14,8 @@ struct sur_form {
   /* ln(e/e0) at normalised stress x >= 0 and its gradient in theta. */
   double (*ln_ratio)(const double *theta, double x);
   void (*grad)(const double *theta, double x, double *g);
+  /* Both at once (the query's path: shares the transcendental calls). */
+  double (*eval)(const double *theta, double x, double *g);
   /* Starting guesses: up to 4 candidate theta vectors from the data
    * (z = ln(e/e0) at x); returns how many were written. */
   int (*starts)(size_t n, const double *x, const double *z, double starts[][SUR_MAX_PARAM]);

@@ -48,19 +48,18 @@ void sur_eval_targets(const sur_form *f, const double *t, const double *var, dou
   int np = f->np;
   double e0 = t[0], gam = t[np + 1];
   double x = stress / sigma0;
-  double lr = f->ln_ratio(t + 1, x);
+  double g[SUR_MAX_PARAM];
+  double lr = f->eval(t + 1, x, g);
   double r = exp(lr), e = e0 * r;
-  double lk = (3 + 2 * gam) * lr + log((1 + e0) / (1 + e));
+  double kr = exp((3 + 2 * gam) * lr) * (1 + e0) / (1 + e);
   a->void_ratio = e;
   a->strain = e0 * (1 - r) / (1 + e0);
-  a->k_ratio = exp(lk);
+  a->k_ratio = kr;
   if (!var) {
     a->void_ratio_err = a->strain_err = a->k_ratio_err = 0;
     return;
   }
   /* first-order propagation of the interpolators' variances (independent targets) */
-  double g[SUR_MAX_PARAM];
-  f->grad(t + 1, x, g);
   double vlr = 0;
   for (int k = 0; k < np; k++) vlr += g[k] * g[k] * var[1 + k];
   double ve0 = var[0], vg = var[np + 1];
