@@ -1557,11 +1557,19 @@ const pc_node *pc_cfg_get(pc_cfg *cfg, const pc_node *from, const char *path)
   pc_node *cur = (pc_node *)(from ? from : cfg->root);
   const char *p = path ? path : "";
   while (cur && *p) {
+    if (cur->type != PC_NODE_MAP) return NULL;
+    /* A key that itself contains dots (grid axes: "particles.diameter: [...]")
+     * matches the whole remaining path first. */
+    int whole = map_find(cur, p);
+    if (whole >= 0) {
+      cur->touched = 1;
+      cur = cur->kids[whole];
+      break;
+    }
     const char *dot = strchr(p, '.');
     size_t n = dot ? (size_t)(dot - p) : strlen(p);
     char seg[PATH_MAX_LEN];
     snprintf(seg, sizeof seg, "%.*s", (int)n, p);
-    if (cur->type != PC_NODE_MAP) return NULL;
     int i = map_find(cur, seg);
     if (i < 0) return NULL;
     cur->touched = 1;

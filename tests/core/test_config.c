@@ -520,7 +520,9 @@ static int accessors(void)
                      "    size: 0.6 mm\n"
                      "  - name: 40/70 sand\n"
                      "    sise: 0.3 mm\n"
-                     "opaque: {anything: [1, 2]}\n";
+                     "opaque: {anything: [1, 2]}\n"
+                     "axes:\n"
+                     "  particles.diameter: [0.5 mm, 0.7 mm]\n";
   pc_cfg *cfg = NULL;
   CHECK(pc_cfg_load_string(&ctx, u, "r.yaml", text, &cfg) == PC_OK, "load");
   const pc_node *life = pc_cfg_get(cfg, NULL, "life");
@@ -541,6 +543,9 @@ static int accessors(void)
   const pc_node *m = pc_cfg_get(cfg, NULL, "candidates");
   CHECK(pc_node_key(m, 0) == NULL, "seq has no keys");
   CHECK(pc_cfg_get(cfg, NULL, "life.x") == NULL && pc_cfg_get(cfg, NULL, "nope") == NULL, "absent");
+  /* A key with dots in it (grid axes) is found whole. */
+  const pc_node *ax = pc_cfg_get(cfg, NULL, "axes.particles.diameter");
+  CHECK(ax && pc_node_kind(ax) == PC_NODE_SEQ && pc_node_len(ax) == 2 && pc_node_line(ax) == 10, "dotted key");
   pc_node_mark_used(cfg, pc_cfg_get(cfg, NULL, "opaque"));
   CHECK(pc_cfg_check_unknown(cfg) == PC_ERR_CONFIG, "misspelt item key found");
   dump(cfg);
