@@ -1,12 +1,19 @@
 /* sur_readstore.c - fills a sur_dataset from a grid store (pc_store): one curve
  * per point group. Kept apart from sur_dataset.c so that users of datasets
- * that never touch a store do not link the store. */
+ * that never touch a store do not link the store. Two layouts are read (see
+ * docs/surrogate.md): inputs as plain attrs (diameter, sigma0, weibull_m, e0,
+ * seed), or the grid runner's (the point's resolved `config` text, resolved
+ * with the dem schema, and the runinfo seed). */
 #include "sur_internal.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-/* ---------- grid store reader (layout assumed: docs/surrogate.md) ---------- */
+#include "dem.h"
+#include "pc_config.h"
+#include "pc_units.h"
+
 static int col_index(char **names, int ncols, const char *want)
 {
   for (int k = 0; k < ncols; k++)
@@ -14,22 +21,91 @@ static int col_index(char **names, int ncols, const char *want)
   return -1;
 }
 
-static pc_status read_point(sur_dataset *ds, pc_store *st, const char *path)
+/* Stress unit factor to Pa from the column's name and unit. */
+static double stress_factor(const char *name, const char *unit)
+{
+  if (strstr(name, "_MPa")) return 1e6;
+  if (unit && strcmp(unit, "MPa") == 0) return 1e6;
+  if (unit && strcmp(unit, "kPa") == 0) return 1e3;
+  if (unit && strcmp(unit, "GPa") == 0) return 1e9;
+  return 1.0;
+}
+
+/* Carry the store's message into the dataset's context (once: nothing to do
+ * when both are the same context). */
+static pc_status relay(pc_ctx *ctx, pc_store *st, pc_status s)
+{
+  pc_ctx *sctx = pc_store_ctx(st);
+  if (ctx != sctx) pc_raise(ctx, s, "%s", sctx->msg);
+  return s;
+}
+
+typedef struct {
+  pc_units *units; /* created on first need */
+} read_ws;
+
+/* Inputs from the point's resolved config (grid-runner layout). */
+static pc_status inputs_from_config(sur_dataset *ds, pc_store *st, read_ws *ws, const char *path,
+                                    sur_curve_info *info)
+{
+  pc_ctx *ctx = sur_dataset_ctx(ds);
+  char cpath[600];
+  if (snprintf(cpath, sizeof cpath, "%s/config", path) >= (int)sizeof cpath)
+    return pc_raise(ctx, PC_ERR_INVALID, "store path too long: %s", path);
+  if (!pc_store_exists(st, cpath))
+    return pc_raise(ctx, PC_ERR_FORMAT,
+                    "%s: no diameter/sigma0/weibull_m attrs and no config text to resolve them from", path);
+  char *text = NULL;
+  pc_status s = pc_store_read_text(st, cpath, &text);
+  if (s != PC_OK) return relay(ctx, st, s);
+  if (!ws->units && (s = pc_units_create(ctx, &ws->units)) != PC_OK) goto out;
+  pc_cfg *cfg = NULL;
+  s = pc_cfg_load_string(ctx, ws->units, cpath, text, &cfg);
+  dem_params p;
+  if (s == PC_OK) s = dem_params_from_config(cfg, &p);
+  if (s != PC_OK) {
+    char why[PC_MSG_MAX];
+    snprintf(why, sizeof why, "%s", cfg && pc_cfg_ndiag(cfg) ? pc_cfg_diag(cfg, 0) : ctx->msg);
+    s = pc_raise(ctx, PC_ERR_FORMAT, "%.200s: the point's config does not resolve as a dem scene (%.1500s)", cpath, why);
+  } else {
+    info->diameter = p.particle_diameter;
+    info->sigma0 = p.breakage.sigma0;
+    info->weibull_m = p.breakage.weibull_m;
+    info->seed = p.seed;
+  }
+  pc_cfg_destroy(&cfg);
+out:
+  pc_free(pc_store_ctx(st), text, strlen(text) + 1);
+  return s;
+}
+
+static pc_status read_point(sur_dataset *ds, pc_store *st, read_ws *ws, const char *path)
 {
   pc_ctx *ctx = sur_dataset_ctx(ds);
   pc_ctx *sctx = pc_store_ctx(st); /* absent optional attrs raise there; cleared */
   long complete = 1;
   if (pc_store_get_attr_long(st, path, "complete", &complete) == PC_OK && complete == 0) return PC_OK;
   pc_ctx_clear(sctx);
+  char *status = NULL; /* the grid runner marks failed points */
+  if (pc_store_get_attr_str(st, path, "status", &status) == PC_OK) {
+    int failed = strcmp(status, "failed") == 0;
+    pc_free(sctx, status, strlen(status) + 1);
+    if (failed) return PC_OK;
+  }
+  pc_ctx_clear(sctx);
   sur_curve_info info;
   memset(&info, 0, sizeof info);
-  PC_TRY(pc_store_get_attr_double(st, path, "diameter", &info.diameter));
-  PC_TRY(pc_store_get_attr_double(st, path, "sigma0", &info.sigma0));
-  PC_TRY(pc_store_get_attr_double(st, path, "weibull_m", &info.weibull_m));
-  PC_TRY(pc_store_get_attr_double(st, path, "e0", &info.e0));
+  info.e0 = NAN;
+  int have = pc_store_get_attr_double(st, path, "diameter", &info.diameter) == PC_OK &&
+             pc_store_get_attr_double(st, path, "sigma0", &info.sigma0) == PC_OK &&
+             pc_store_get_attr_double(st, path, "weibull_m", &info.weibull_m) == PC_OK;
+  pc_ctx_clear(sctx);
+  if (!have) PC_TRY(inputs_from_config(ds, st, ws, path, &info));
+  if (pc_store_get_attr_double(st, path, "e0", &info.e0) != PC_OK) info.e0 = NAN;
   if (pc_store_get_attr_long(st, path, "seed", &info.seed) != PC_OK) pc_ctx_clear(sctx);
   long hold = 0;
   if (pc_store_get_attr_long(st, path, "holdout", &hold) != PC_OK) pc_ctx_clear(sctx);
+  pc_ctx_clear(sctx);
   info.holdout = hold != 0;
 
   char tpath[600];
@@ -39,30 +115,38 @@ static pc_status read_point(sur_dataset *ds, pc_store *st, const char *path)
   int nc = 0;
   double *data = NULL;
   char **names = NULL, **units = NULL;
-  PC_TRY(pc_store_read_table(st, tpath, &nr, &nc, &data, &names, &units));
-  int is = col_index(names, nc, "stress_platen_MPa"), ie = col_index(names, nc, "void_ratio");
-  int ik = col_index(names, nc, "k_over_k0"), ip = col_index(names, nc, "strain");
-  pc_status s = PC_OK;
+  pc_status s = pc_store_read_table(st, tpath, &nr, &nc, &data, &names, &units);
+  if (s != PC_OK) return relay(ctx, st, s);
+  int is = col_index(names, nc, "stress_platen_MPa");
+  if (is < 0) is = col_index(names, nc, "stress_platen");
+  int ie = col_index(names, nc, "void_ratio"), ik = col_index(names, nc, "k_over_k0");
+  int iperm = col_index(names, nc, "permeability"), ip = col_index(names, nc, "strain");
   double *cols = NULL;
-  if (is < 0 || ie < 0 || ik < 0) {
-    s = pc_raise(ctx, PC_ERR_FORMAT, "%s: table lacks stress_platen_MPa, void_ratio or k_over_k0", tpath);
+  if (is < 0 || ie < 0 || (ik < 0 && iperm < 0) || nr == 0) {
+    s = pc_raise(ctx, PC_ERR_FORMAT,
+                 "%s: need rows and the columns stress_platen(_MPa), void_ratio, k_over_k0 (or permeability)", tpath);
     goto done;
   }
-  cols = pc_malloc(ctx, 4 * (nr ? nr : 1) * sizeof(double));
+  cols = pc_malloc(ctx, 4 * nr * sizeof(double));
   if (!cols) {
     s = PC_ERR_NOMEM;
     goto done;
   }
+  double fs = stress_factor(names[is], units ? units[is] : NULL);
+  double kref = ik < 0 ? data[iperm] : 1.0; /* K/K0 from the first row's permeability */
+  if (!isfinite(info.e0)) info.e0 = data[ie]; /* the pack's void ratio when loading starts */
   for (size_t r = 0; r < nr; r++) {
-    cols[r] = data[r * (size_t)nc + (size_t)is] * 1e6; /* MPa -> Pa */
-    cols[nr + r] = data[r * (size_t)nc + (size_t)ie];
-    cols[2 * nr + r] = ip >= 0 ? data[r * (size_t)nc + (size_t)ip] : 0;
-    cols[3 * nr + r] = data[r * (size_t)nc + (size_t)ik];
+    const double *row = data + r * (size_t)nc;
+    cols[r] = row[is] * fs;
+    if (cols[r] < 0 && cols[r] > -1e-9 * fs) cols[r] = 0; /* round-off at the first contact */
+    cols[nr + r] = row[ie];
+    cols[2 * nr + r] = ip >= 0 ? row[ip] : 0;
+    cols[3 * nr + r] = ik >= 0 ? row[ik] : row[iperm] / kref;
   }
   s = sur_dataset_add(ds, &info, nr, cols, cols + nr, ip >= 0 ? cols + 2 * nr : NULL, cols + 3 * nr);
 done:
-  pc_free(ctx, cols, 4 * (nr ? nr : 1) * sizeof(double));
-  pc_free(ctx, data, nr * (size_t)nc * sizeof(double));
+  pc_free(ctx, cols, 4 * nr * sizeof(double));
+  pc_free(sctx, data, nr * (size_t)nc * sizeof(double));
   if (names) pc_store_free_names(st, names, nc);
   if (units) pc_store_free_names(st, units, nc);
   return s;
@@ -74,16 +158,18 @@ pc_status sur_dataset_read_store(sur_dataset *ds, pc_store *st, const char *grou
   if (!group) group = "/points";
   char **names = NULL;
   int n = 0;
-  PC_TRY(pc_store_list(st, group, &names, &n));
-  pc_status s = PC_OK;
+  pc_status s = pc_store_list(st, group, &names, &n);
+  if (s != PC_OK) return relay(sur_dataset_ctx(ds), st, s);
+  read_ws ws = {NULL};
   for (int i = 0; i < n && s == PC_OK; i++) {
     char path[512];
     if (snprintf(path, sizeof path, "%s/%s", group, names[i]) >= (int)sizeof path) {
       s = pc_raise(sur_dataset_ctx(ds), PC_ERR_INVALID, "store path too long: %s/%s", group, names[i]);
       break;
     }
-    s = read_point(ds, st, path);
+    s = read_point(ds, st, &ws, path);
   }
+  pc_units_destroy(&ws.units);
   pc_store_free_names(st, names, n);
   return s;
 }

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-/* pc-test-cases: out_of_domain consistency recovers_truth auto_choice two_threads pack_roundtrip store_roundtrip read_grid_store */
+/* pc-test-cases: out_of_domain consistency recovers_truth auto_choice two_threads pack_roundtrip store_roundtrip read_grid_store read_runner_store */
 
 static const double hold_d[] = {0.5e-3}, hold_s[] = {75e6};
 
@@ -376,12 +376,80 @@ static int read_grid_store(void)
   return PC_TEST_RESULT;
 }
 
+/* The grid runner's layout: inputs only in the point's config text, stress in
+ * Pa, permeability instead of K/K0, e0 from the first record, failed and
+ * half-written points skipped. */
+static int read_runner_store(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  char path[128];
+  snprintf(path, sizeof path, "sur_runner_%ld.h5", (long)getpid());
+  pc_store *st = NULL;
+  CHECK(pc_store_create(&ctx, path, &st) == PC_OK, "create: %s", ctx.msg);
+  static const char *const cols[] = {"strain", "stress_platen", "void_ratio", "permeability"};
+  static const char *const units[] = {"", "Pa", "", "m^2"};
+  const double dia[2] = {0.42, 0.59}, sig[2] = {60, 150};
+  for (int p = 0; p < 2; p++) {
+    char g[64], t[80], c[80], yaml[1024];
+    snprintf(g, sizeof g, "/points/%016x", 0xabc0 + p);
+    snprintf(t, sizeof t, "%s/records", g);
+    snprintf(c, sizeof c, "%s/config", g);
+    snprintf(yaml, sizeof yaml,
+             "kind: dem\nseed: %d\ncell:\n  diameter: 3 mm\n  height: 1.5 mm\nparticles:\n  diameter: %g mm\n"
+             "  void_ratio: 0.9\nloading:\n  target_stress: 20 MPa\nbreakage:\n  enabled: true\n"
+             "  sigma0: %g MPa\n  d_ref: 0.5 mm\n  weibull_m: 3.5\n  min_diameter: 0.2 mm\n",
+             p + 2, dia[p], sig[p]);
+    double tab[4 * 5];
+    for (int i = 0; i < 5; i++) {
+      double e = 0.913 - 0.02 * i;
+      tab[4 * i] = (0.913 - e) / 1.913;
+      tab[4 * i + 1] = 4.1e6 * i;
+      tab[4 * i + 2] = e;
+      tab[4 * i + 3] = 2.0e-10 * (1 - 0.1 * i);
+    }
+    CHECK(pc_store_group(st, g) == PC_OK, "group");
+    CHECK(pc_store_write_text(st, c, yaml) == PC_OK, "config: %s", ctx.msg);
+    CHECK(pc_store_write_table(st, t, 4, cols, units, 5, tab) == PC_OK, "table");
+    pc_store_attr_long(st, g, "seed", p + 2);
+    pc_store_attr_str(st, g, "status", "complete");
+    pc_store_attr_long(st, g, "complete", 1);
+  }
+  pc_store_group(st, "/points/failed_one");
+  pc_store_attr_str(st, "/points/failed_one", "status", "failed");
+  pc_store_attr_long(st, "/points/failed_one", "complete", 1);
+  CHECK(pc_store_commit(&st) == PC_OK, "commit");
+  CHECK(pc_store_open(&ctx, path, PC_STORE_READ, &st) == PC_OK, "open");
+  sur_dataset *ds = NULL;
+  CHECK(sur_dataset_create(&ctx, &ds) == PC_OK, "dataset");
+  CHECK(sur_dataset_read_store(ds, st, "/points") == PC_OK, "read: %s", ctx.msg);
+  CHECK(sur_dataset_ncurves(ds) == 2, "%zu curves", sur_dataset_ncurves(ds));
+  for (size_t p = 0; p < sur_dataset_ncurves(ds) && p < 2; p++) {
+    sur_curve_info in;
+    size_t n;
+    const double *s, *e, *k;
+    sur_dataset_curve(ds, p, &in, &n, &s, &e, NULL, &k);
+    CHECK_REL(in.diameter, dia[p] * 1e-3, 1e-12);
+    CHECK_REL(in.sigma0, sig[p] * 1e6, 1e-12);
+    CHECK_REL(in.weibull_m, 3.5, 1e-15);
+    CHECK(in.seed == (long)p + 2, "seed %ld", in.seed);
+    CHECK_REL(in.e0, 0.913, 1e-15);
+    CHECK(n == 5 && s[4] == 4 * 4.1e6, "stress in Pa");
+    CHECK_REL(k[3], 0.7, 1e-12);
+  }
+  pc_store_close(&st);
+  remove(path);
+  sur_dataset_destroy(&ds);
+  return PC_TEST_RESULT;
+}
+
 int main(int argc, char **argv)
 {
   static const pc_test_case cases[] = {{"out_of_domain", out_of_domain}, {"consistency", consistency},
                                        {"recovers_truth", recovers_truth}, {"auto_choice", auto_choice},
                                        {"two_threads", two_threads},     {"pack_roundtrip", pack_roundtrip},
                                        {"store_roundtrip", store_roundtrip},
-                                       {"read_grid_store", read_grid_store}};
+                                       {"read_grid_store", read_grid_store},
+                                       {"read_runner_store", read_runner_store}};
   return pc_test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
