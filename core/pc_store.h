@@ -121,6 +121,16 @@ pc_status pc_store_list_attrs(pc_store *st, const char *obj, char ***names, int 
  * %.10g / %ld, arrays joined with ", " (for `propcond info`). Free *value with
  * pc_free(ctx, p, strlen(p)+1). PC_ERR_NOT_FOUND if absent. */
 pc_status pc_store_get_attr_text(pc_store *st, const char *obj, const char *name, char **value);
+/* A string or string-array attribute (a table's "columns"/"units") as *n
+ * strings; free with pc_store_free_names. PC_ERR_NOT_FOUND if absent,
+ * PC_ERR_FORMAT if not strings. */
+pc_status pc_store_get_attr_strs(pc_store *st, const char *obj, const char *name, char ***values, int *n);
 /* 1-D integer array written by write_longs (*v allocated through ctx, n longs). */
 pc_status pc_store_read_longs(pc_store *st, const char *path, size_t *n, long **v);
+/* --- Addition for grids (dem/grid_run.c), additive. --- */
+/* Copy the object at src_path of `src` (any mode), with everything below it
+ * and all attributes, bit for bit (H5Ocopy), to dst_path of `st` (parents are
+ * created; an existing dst_path is an error). A grid's worker runs a point into
+ * a store of its own; the one writer copies it into the grid's store. */
+pc_status pc_store_copy(pc_store *st, const char *dst_path, pc_store *src, const char *src_path);
 #endif

@@ -785,6 +785,18 @@ pc_status pc_store_get_attr_str(pc_store *st, const char *obj, const char *name,
   return PC_OK;
 }
 
+pc_status pc_store_get_attr_strs(pc_store *st, const char *obj, const char *name, char ***values, int *n)
+{
+  enter();
+  *values = NULL;
+  *n = 0;
+  hid_t a;
+  PC_TRY(open_attr(st, obj, name, &a));
+  pc_status s = read_strings(st, a, 1, name, values, n);
+  H5Aclose(a);
+  return s;
+}
+
 /* Read a one-element numeric attribute converted to `mtype`. */
 static pc_status get_attr_num(pc_store *st, const char *obj, const char *name, hid_t mtype,
                               int int_only, void *value)
@@ -1338,10 +1350,30 @@ pc_status pc_store_write_runinfo(pc_store *st, const char *group, double wall_s,
       {"end_utc", end},
       {"status", status_text ? status_text : "unknown"},
   };
-  for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++)
-    PC_TRY(pc_store_attr_str(st, group, kv[i][0], kv[i][1]));
+  for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++) {
+    const char *v = kv[i][1];
+    while (*v == ' ') v++; /* CMake's flag strings start with a space */
+    PC_TRY(pc_store_attr_str(st, group, kv[i][0], v));
+  }
   PC_TRY(pc_store_attr_long(st, group, "mpi", PC_HAVE_MPI));
   PC_TRY(pc_store_attr_double(st, group, "wall_time_s", wall_s));
   PC_TRY(pc_store_attr_long(st, group, "seed", seed));
   return PC_OK;
+}
+
+/* ---- copy between stores (addition for grids, dem/grid_run.c) ---------------- */
+
+pc_status pc_store_copy(pc_store *st, const char *dst_path, pc_store *src, const char *src_path)
+{
+  enter();
+  PC_TRY(check_writable(st, "pc_store_copy"));
+  PC_TRY(check_path(st, dst_path, "pc_store_copy"));
+  if (need_object(src, src_path, "pc_store_copy") != PC_OK)
+    return pc_raise(st->ctx, src->ctx->status, "%s", src->ctx->msg);
+  hid_t lcpl = lcpl_parents();
+  if (lcpl < 0) return h5fail(st, "H5Pcreate", dst_path);
+  herr_t r = H5Ocopy(src->file, src_path, st->file, dst_path, H5P_DEFAULT, lcpl);
+  pc_status s = r < 0 ? h5fail(st, "H5Ocopy", dst_path) : PC_OK;
+  H5Pclose(lcpl);
+  return s;
 }

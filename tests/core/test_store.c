@@ -578,9 +578,40 @@ static int try_open(const char *path)
   return 1;
 }
 
+/* Helper modes for tests/cli/test_store_cli.sh: the sample store (plus grid
+ * points in three states) and an HDF5 file that is not a store. */
+static int make_sample(const char *path)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_store *st = NULL;
+  remove_store(path);
+  pc_status s = write_sample(&ctx, path);
+  if (s == PC_OK) s = pc_store_open(&ctx, path, PC_STORE_APPEND, &st);
+  if (s == PC_OK) s = pc_store_write_table(st, "/points/p0002/curve", 3, COLS, UNITS, 4, TABLE);
+  if (s == PC_OK) s = pc_store_attr_str(st, "/points/p0002", "status", "failed: unstable");
+  if (s == PC_OK) s = pc_store_write_runinfo(st, "/points/p0003/run", 1.5, 3, "complete");
+  if (s == PC_OK) s = pc_store_write_table(st, "/points/p0004/curve", 3, COLS, UNITS, 2, TABLE);
+  if (s == PC_OK) s = pc_store_commit(&st);
+  pc_store_close(&st);
+  if (s != PC_OK) fprintf(stderr, "make-sample: %s\n", ctx.msg);
+  return s == PC_OK ? 0 : 1;
+}
+
+static int make_foreign(const char *path)
+{
+  hid_t fid = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (fid < 0) return 1;
+  hid_t g = H5Gcreate2(fid, "/data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Gclose(g);
+  return H5Fclose(fid) < 0;
+}
+
 int main(int argc, char **argv)
 {
   if (argc == 3 && strcmp(argv[1], "--try-open") == 0) return try_open(argv[2]);
+  if (argc == 3 && strcmp(argv[1], "--make-sample") == 0) return make_sample(argv[2]);
+  if (argc == 3 && strcmp(argv[1], "--make-foreign") == 0) return make_foreign(argv[2]);
   const pc_test_case cases[] = {
       {"roundtrip", case_roundtrip},         {"h5dump_reads", case_h5dump_reads},
       {"bad_files", case_bad_files},         {"interrupted", case_interrupted},

@@ -1,0 +1,361 @@
+/* cmd_info.c - `propcond info FILE`: what a store holds (kind, format, build, run
+ * status and wall time, grid point counts) and a tree of its groups, datasets and
+ * key attributes. Never crashes on foreign or corrupt files: exit 2 with a message. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "pc_store.h"
+
+typedef struct {
+  pc_cli_common common;
+  int all; /* --all: no cap on children per group, no truncated attributes */
+} info_opts;
+
+enum { CHILD_CAP = 12, VALUE_CAP = 72, MAX_DEPTH = 24 };
+
+typedef struct {
+  pc_store *st;
+  pc_ctx *ctx;
+  int all;
+  int problems; /* objects that could not be read (corrupt parts) */
+} info_walk;
+
+static void free_text(pc_ctx *ctx, char *s)
+{
+  if (s) pc_free(ctx, s, strlen(s) + 1);
+}
+
+/* Attribute as text, or NULL when absent/unreadable (info reports what it can). */
+static char *attr_text(info_walk *w, const char *obj, const char *name)
+{
+  char *v = NULL;
+  if (pc_store_get_attr_text(w->st, obj, name, &v) != PC_OK) return NULL;
+  return v;
+}
+
+static void print_value(const char *v, int all)
+{
+  size_t n = strlen(v);
+  for (size_t i = 0; i < n && (all || i < VALUE_CAP); i++) putchar(v[i] == '\n' ? ' ' : v[i]);
+  if (!all && n > VALUE_CAP) printf("... (%zu chars)", n);
+}
+
+static void print_attrs(info_walk *w, const char *path, int indent, int is_table)
+{
+  char **names = NULL;
+  int n = 0;
+  if (pc_store_list_attrs(w->st, path, &names, &n) != PC_OK) {
+    printf("%*s(attributes unreadable: %s)\n", indent, "", w->ctx->msg);
+    w->problems++;
+    return;
+  }
+  for (int i = 0; i < n; i++) {
+    /* A table's columns and units are already on its own line. */
+    if (is_table && (strcmp(names[i], "columns") == 0 || strcmp(names[i], "units") == 0)) continue;
+    char *v = attr_text(w, path, names[i]);
+    printf("%*s@%s = ", indent, "", names[i]);
+    if (v) print_value(v, w->all);
+    else printf("(unreadable)");
+    putchar('\n');
+    free_text(w->ctx, v);
+  }
+  pc_store_free_names(w->st, names, n);
+}
+
+/* "columns: strain, stress_platen_MPa [MPa], ..." (a unit only where one is set). */
+static void print_table_columns(info_walk *w, const char *path, int indent)
+{
+  char **cols = NULL, **units = NULL;
+  int nc = 0, nu = 0;
+  if (pc_store_get_attr_strs(w->st, path, "columns", &cols, &nc) != PC_OK) {
+    printf("%*scolumns: (unreadable: %s)\n", indent, "", w->ctx->msg);
+    w->problems++;
+    return;
+  }
+  if (pc_store_get_attr_strs(w->st, path, "units", &units, &nu) != PC_OK) nu = 0;
+  printf("%*scolumns: ", indent, "");
+  size_t width = 0;
+  for (int j = 0; j < nc; j++) {
+    if (!w->all && width > 4 * VALUE_CAP) {
+      printf(", ... (%d columns)", nc);
+      break;
+    }
+    int k = printf("%s%s", j ? ", " : "", cols[j]);
+    if (j < nu && units[j][0]) k += printf(" [%s]", units[j]);
+    width += k > 0 ? (size_t)k : 0;
+  }
+  putchar('\n');
+  pc_store_free_names(w->st, cols, nc);
+  if (units) pc_store_free_names(w->st, units, nu);
+}
+
+static void print_dataset(info_walk *w, const char *path, const char *name, const pc_store_objinfo *in,
+                          int indent)
+{
+  static const char *const dt[] = {"other", "float64", "int", "string"};
+  printf("%*s%s  ", indent, "", name);
+  if (in->is_table) {
+    printf("table %zu x %zu\n", in->dims[0], in->dims[1]);
+    print_table_columns(w, path, indent + 4);
+  } else if (in->dtype == PC_STORE_DT_STRING && in->rank == 0) {
+    char *t = NULL;
+    if (pc_store_read_text(w->st, path, &t) == PC_OK) {
+      size_t lines = 0;
+      for (const char *c = t; *c; c++) lines += *c == '\n';
+      printf("text, %zu bytes, %zu lines\n", strlen(t), lines);
+      free_text(w->ctx, t);
+    } else {
+      printf("text (unreadable: %s)\n", w->ctx->msg);
+      w->problems++;
+    }
+  } else {
+    printf("%s", dt[in->dtype]);
+    if (in->rank < 0) printf(" (rank > %d)", PC_STORE_MAX_RANK);
+    else if (in->rank == 0) printf(" scalar");
+    for (int i = 0; i < in->rank; i++) printf("%s%zu", i ? " x " : " [", in->dims[i]);
+    if (in->rank > 0) printf("]");
+    putchar('\n');
+  }
+  print_attrs(w, path, indent + 4, in->is_table);
+}
+
+static void walk(info_walk *w, const char *path, int indent, int depth)
+{
+  char **names = NULL;
+  int n = 0;
+  if (depth > MAX_DEPTH) {
+    printf("%*s(deeper than %d levels: not shown)\n", indent, "", MAX_DEPTH);
+    return;
+  }
+  if (pc_store_list(w->st, path, &names, &n) != PC_OK) {
+    printf("%*s(unreadable: %s)\n", indent, "", w->ctx->msg);
+    w->problems++;
+    return;
+  }
+  int shown = 0;
+  for (int i = 0; i < n; i++) {
+    if (!w->all && n > CHILD_CAP && shown == CHILD_CAP - 2) {
+      printf("%*s... %d more (propcond info --all shows them)\n", indent, "", n - shown - 1);
+      i = n - 1; /* and the last one, so the range is visible */
+    }
+    char child[1024];
+    int len = snprintf(child, sizeof child, "%s%s%s", path, strcmp(path, "/") == 0 ? "" : "/", names[i]);
+    if (len < 0 || (size_t)len >= sizeof child) {
+      printf("%*s%s  (path too long)\n", indent, "", names[i]);
+      continue;
+    }
+    pc_store_objinfo in;
+    if (pc_store_stat(w->st, child, &in) != PC_OK) {
+      printf("%*s%s  (unreadable: %s)\n", indent, "", names[i], w->ctx->msg);
+      w->problems++;
+      continue;
+    }
+    shown++;
+    if (in.type == PC_STORE_OBJ_GROUP) {
+      printf("%*s%s/\n", indent, "", names[i]);
+      print_attrs(w, child, indent + 2, 0);
+      walk(w, child, indent + 2, depth + 1);
+    } else if (in.type == PC_STORE_OBJ_DATASET) {
+      print_dataset(w, child, names[i], &in, indent);
+    } else {
+      printf("%*s%s  (link or named type)\n", indent, "", names[i]);
+    }
+  }
+  pc_store_free_names(w->st, names, n);
+}
+
+/* A grid's points: /points/<id> groups whose `status` attribute (or that of
+ * their `run` subgroup) says complete / failed: ...; anything else is incomplete. */
+static void count_points(info_walk *w)
+{
+  pc_store_objinfo in;
+  if (pc_store_stat(w->st, "/points", &in) != PC_OK || in.type != PC_STORE_OBJ_GROUP) return;
+  char **names = NULL;
+  int n = 0;
+  if (pc_store_list(w->st, "/points", &names, &n) != PC_OK) {
+    printf("points:   (unreadable: %s)\n", w->ctx->msg);
+    w->problems++;
+    return;
+  }
+  int complete = 0, failed = 0, incomplete = 0;
+  for (int i = 0; i < n; i++) {
+    char p[1024], r[1100];
+    snprintf(p, sizeof p, "/points/%s", names[i]);
+    snprintf(r, sizeof r, "%s/run", p);
+    char *s = NULL;
+    if (pc_store_get_attr_str(w->st, p, "status", &s) != PC_OK && pc_store_exists(w->st, r))
+      pc_store_get_attr_str(w->st, r, "status", &s);
+    if (s && strcmp(s, "complete") == 0) complete++;
+    else if (s && strncmp(s, "failed", 6) == 0) failed++;
+    else incomplete++;
+    free_text(w->ctx, s);
+  }
+  pc_store_free_names(w->st, names, n);
+  printf("points:   %d (%d complete, %d failed, %d incomplete)\n", n, complete, failed, incomplete);
+}
+
+static void print_field(info_walk *w, const char *label, const char *obj, const char *name)
+{
+  char *v = attr_text(w, obj, name);
+  if (!v) return;
+  printf("%-9s %s\n", label, v);
+  free_text(w->ctx, v);
+}
+
+static void print_summary(info_walk *w, const char *file)
+{
+  char *kind = attr_text(w, "/", "pc_kind");
+  char *ver = attr_text(w, "/", "pc_format_version");
+  printf("%s: propcond store, format version %s, kind %s\n", file, ver ? ver : "?", kind ? kind : "(not set)");
+  free_text(w->ctx, kind);
+  free_text(w->ctx, ver);
+  print_field(w, "main:", "/", "pc_main_table");
+  if (pc_store_exists(w->st, "/run")) {
+    char *v = attr_text(w, "/run", "version"), *cc = attr_text(w, "/run", "compiler"),
+         *bt = attr_text(w, "/run", "build_type"), *h5 = attr_text(w, "/run", "hdf5_version");
+    if (v)
+      printf("build:    propcond %s (%s, %s; HDF5 %s)\n", v, cc ? cc : "?", bt ? bt : "?", h5 ? h5 : "?");
+    free_text(w->ctx, v);
+    free_text(w->ctx, cc);
+    free_text(w->ctx, bt);
+    free_text(w->ctx, h5);
+    char *st = attr_text(w, "/run", "status");
+    double wall = 0;
+    int has_wall = pc_store_get_attr_double(w->st, "/run", "wall_time_s", &wall) == PC_OK;
+    char *t0 = attr_text(w, "/run", "start_utc"), *t1 = attr_text(w, "/run", "end_utc"),
+         *host = attr_text(w, "/run", "hostname");
+    printf("run:      %s", st ? st : "(no status: incomplete?)");
+    if (has_wall) printf(", wall time %.3g s", wall);
+    if (t0 && t1) printf(", %s .. %s", t0, t1);
+    if (host) printf(" on %s", host);
+    putchar('\n');
+    free_text(w->ctx, st);
+    free_text(w->ctx, t0);
+    free_text(w->ctx, t1);
+    free_text(w->ctx, host);
+  } else {
+    printf("run:      (no /run group: no run metadata written yet)\n");
+  }
+  count_points(w);
+}
+
+static int do_info(pc_cli_env *env, void *vopts)
+{
+  info_opts *o = vopts;
+  const char *file = o->common.pos[0];
+  pc_store *st = NULL;
+  pc_status s = pc_store_open(env->ctx, file, PC_STORE_READ, &st);
+  if (s != PC_OK) {
+    fprintf(stderr, "propcond: error: %s\n", env->ctx->msg);
+    /* The usual reason for a missing store: the run was interrupted. */
+    char part[1024];
+    struct stat sb;
+    snprintf(part, sizeof part, "%s.partial", file);
+    if (s == PC_ERR_IO && stat(part, &sb) == 0)
+      fprintf(stderr, "propcond: %s exists: the run did not finish (propcond info %s shows what it holds)\n", part,
+              part);
+    return PC_EXIT_USAGE;
+  }
+  info_walk w = {st, env->ctx, o->all, 0};
+  print_summary(&w, file);
+  printf("\n/\n");
+  print_attrs(&w, "/", 2, 0);
+  walk(&w, "/", 2, 0);
+  pc_store_close(&st);
+  if (w.problems) {
+    fprintf(stderr, "propcond: error: %s: %d part(s) could not be read (corrupt store?)\n", file, w.problems);
+    return PC_EXIT_USAGE;
+  }
+  return PC_EXIT_OK;
+}
+
+/* Run fn in a child process: HDF5 1.10 trusts some on-disk lengths, so a
+ * corrupt file can crash the library itself; the parent turns that into a
+ * message and exit 2 instead of a core dump. timeout_s (0: none) bounds a
+ * child that loops or thrashes on a corrupt length. */
+static int run_isolated(pc_cli_env *env, const char *file, int (*fn)(pc_cli_env *, void *), void *arg,
+                        unsigned timeout_s, unsigned long long mem_limit)
+{
+  const char *t = getenv("PROPCOND_READ_TIMEOUT");
+  if (t && *t) timeout_s = (unsigned)strtoul(t, NULL, 10);
+  fflush(NULL);
+  pid_t pid = fork();
+  if (pid < 0) return fn(env, arg); /* no fork: run unprotected rather than not at all */
+  if (pid == 0) {
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    if (timeout_s) alarm(timeout_s);
+#ifndef __SANITIZE_ADDRESS__ /* ASan reserves terabytes of address space */
+    /* A corrupt length makes HDF5 allocate and fill gigabytes; a cap on the
+     * address space turns that into a failed allocation (an HDF5 error). */
+    struct rlimit rl;
+    if (mem_limit && getrlimit(RLIMIT_AS, &rl) == 0 && (rl.rlim_cur == RLIM_INFINITY || rl.rlim_cur > mem_limit)) {
+      rl.rlim_cur = (rlim_t)mem_limit;
+      setrlimit(RLIMIT_AS, &rl);
+    }
+#endif
+    int rc = fn(env, arg);
+    fflush(NULL);
+    _exit(rc);
+  }
+  int wst = 0;
+  while (waitpid(pid, &wst, 0) < 0) {
+    if (errno != EINTR) {
+      fprintf(stderr, "propcond: error: waitpid: %s\n", strerror(errno));
+      return PC_EXIT_FAILED;
+    }
+  }
+  if (WIFEXITED(wst)) return WEXITSTATUS(wst);
+  int sig = WIFSIGNALED(wst) ? WTERMSIG(wst) : 0;
+  if (sig == SIGINT || sig == SIGTERM) {
+    fprintf(stderr, "propcond: interrupted\n");
+    return PC_EXIT_FAILED;
+  }
+  if (sig == SIGALRM)
+    fprintf(stderr, "propcond: error: %s: gave up after %u s reading it: the file is corrupt or unusually large\n",
+            file, timeout_s);
+  else
+    fprintf(stderr, "propcond: error: %s: the HDF5 library crashed reading it (signal %d, %s): the file is corrupt\n",
+            file, sig, strsignal(sig));
+  return PC_EXIT_USAGE;
+}
+
+static int run_info(pc_cli_env *env, void *vopts)
+{
+  info_opts *o = vopts;
+  /* info reads metadata only: 2 GiB is far more than it needs. */
+  return run_isolated(env, o->common.pos[0], do_info, vopts, 120, 2ULL << 30);
+}
+
+static const pc_cli_opt info_options[] = {
+    {0, "all", PC_OPT_FLAG, offsetof(info_opts, all), NULL,
+     "list every child of every group and attributes in full"},
+};
+
+const pc_cli_command pc_cmd_info = {
+    .name = "info",
+    .summary = "summarise a result store: kind, build, run status, groups, tables and attributes",
+    .usage = "FILE [--all]",
+    .description = "Opens FILE (any propcond HDF5 store: a DEM run, grid, surrogate, ranking, table)\n"
+                   "read-only and prints its kind, format version, the build that wrote it, the run\n"
+                   "status and wall time, for grids the count of complete/failed points, then a tree\n"
+                   "of groups and datasets (shape, table columns) with their attributes. Groups with\n"
+                   "many children are cut short unless --all is given. A file that is not a propcond\n"
+                   "store, or a corrupt one, gives a message and exit code 2. While another process\n"
+                   "writes the store, run with HDF5_USE_FILE_LOCKING=FALSE to look at it anyway.",
+    .opts = info_options,
+    .nopts = (int)(sizeof info_options / sizeof info_options[0]),
+    .opts_size = sizeof(info_opts),
+    .min_pos = 1,
+    .max_pos = 1,
+    .run = run_info,
+};
