@@ -1527,6 +1527,31 @@ const pc_resolved *pc_cfg_resolved(const pc_cfg *cfg, int i)
   return (cfg && i >= 0 && i < cfg->nres) ? &cfg->res[i] : NULL;
 }
 
+/* A quantity list is recorded as text; its SI values are shown by converting the
+ * items again (they were valid when recorded, and quantities hold no commas). */
+static void print_si_list(const pc_cfg *cfg, const pc_resolved *r, FILE *out)
+{
+  const char *p = r->text;
+  int bracket = *p == '[';
+  if (bracket) p++;
+  fputs("  (= [", out);
+  for (int i = 0; *p && *p != ']'; i++) {
+    size_t n = strcspn(p, ",]");
+    char item[256];
+    snprintf(item, sizeof item, "%.*s", (int)n, p);
+    pc_ctx tmp;
+    pc_ctx_init(&tmp);
+    double v;
+    if (pc_units_parse(cfg->units, &tmp, item, r->unit, &v) == PC_OK)
+      fprintf(out, "%s%.9g", i ? ", " : "", v);
+    else
+      fprintf(out, "%s?", i ? ", " : "");
+    p += n;
+    if (*p == ',') p++;
+  }
+  fprintf(out, "] %s)", r->unit);
+}
+
 void pc_cfg_print_resolved(const pc_cfg *cfg, FILE *out)
 {
   if (!out) out = stdout;
@@ -1534,6 +1559,7 @@ void pc_cfg_print_resolved(const pc_cfg *cfg, FILE *out)
     const pc_resolved *r = &cfg->res[i];
     fprintf(out, "%s = %s", r->path, r->text);
     if (isfinite(r->si) && r->unit[0] && strcmp(r->unit, "1") != 0) fprintf(out, "  (= %.9g %s)", r->si, r->unit);
+    else if (!isfinite(r->si) && r->unit[0] && cfg->units) print_si_list(cfg, r, out);
     if (r->is_default) fprintf(out, "  [default]");
     fputc('\n', out);
   }

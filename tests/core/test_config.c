@@ -134,6 +134,9 @@ static int good_file(void)
   fclose(f);
   CHECK(strstr(buf, "particles.diameter = 0.7 mm  (= 0.0007 m)") != NULL, "printed:\n%s", buf);
   CHECK(strstr(buf, "particles.density = 1200 kg/m^3  (= 1200 kg/m^3)  [default]") != NULL, "printed:\n%s", buf);
+  CHECK(strstr(buf, "loading.stresses = [5 MPa, 5000 psi, 70 MPa]  (= [5000000, 34473786.5, 70000000] Pa)\n") != NULL,
+        "printed:\n%s", buf);
+  CHECK(strstr(buf, "loading.weights = [0.25, 0.75]  [default]\n") != NULL, "printed:\n%s", buf);
   pc_cfg_destroy(&cfg);
   CHECK(cfg == NULL, "destroy clears");
   pc_cfg_destroy(&cfg);
