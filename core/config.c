@@ -1228,9 +1228,23 @@ static int convert_key(pc_cfg *cfg, const pc_key *k, const pc_node *v, const cha
   return 0;
 }
 
+/* Is `name` one of the dotted segments of the schema's keys? Such a sibling is a
+ * real key not resolved yet, never a misspelling. */
+static int schema_has_segment(const pc_schema *schema, const char *name)
+{
+  size_t nl = strlen(name);
+  for (size_t i = 0; i < schema->nkeys; i++)
+    for (const char *p = schema->keys[i].path; *p;) {
+      size_t n = strcspn(p, ".");
+      if (n == nl && strncmp(p, name, n) == 0) return 1;
+      p += n + (p[n] == '.');
+    }
+  return 0;
+}
+
 /* The best "did you mean" candidate among the unconsumed keys of map for the
  * wanted name, or -1. */
-static int misspelt_sibling(const pc_node *map, const char *want)
+static int misspelt_sibling(const pc_node *map, const char *want, const pc_schema *schema)
 {
   int best = -1, bestd = 99;
   if (!map || map->type != PC_NODE_MAP) return -1;
@@ -1239,6 +1253,7 @@ static int misspelt_sibling(const pc_node *map, const char *want)
     if (v->used && !v->reported) continue;
     const char *k = map->keys[i]->text;
     if (strcmp(k, want) == 0 || !close_match(k, want)) continue;
+    if (schema && schema_has_segment(schema, k)) continue;
     int d = edit_distance(k, want);
     if (d < bestd) {
       bestd = d;
@@ -1328,7 +1343,7 @@ static pc_status resolve_keys(pc_cfg *cfg, const pc_schema *schema, pc_node *bas
     const char *dot = missing_seg ? strchr(missing_seg, '.') : NULL;
     snprintf(want, sizeof want, "%.*s", (int)(dot ? (size_t)(dot - missing_seg) : strlen(missing_seg ? missing_seg : "")),
              missing_seg ? missing_seg : "");
-    int ms = base ? misspelt_sibling(parent, want) : -1;
+    int ms = base ? misspelt_sibling(parent, want, schema) : -1;
     if (ms >= 0) {
       pc_node *mv = parent->kids[ms];
       if (!mv->reported) {
@@ -1392,7 +1407,7 @@ pc_status pc_cfg_resolve(pc_cfg *cfg, const pc_schema *schema, const char *prefi
     /* The section is absent: defaults apply, required keys are reported as missing
      * at the deepest map present (a misspelt section name is caught there). */
     const char *last = strrchr(prefix, '.');
-    int ms = misspelt_sibling(deepest, last ? last + 1 : prefix);
+    int ms = misspelt_sibling(deepest, last ? last + 1 : prefix, NULL);
     if (ms >= 0 && !deepest->kids[ms]->reported && deepest->kids[ms]->type == PC_NODE_MAP) {
       /* Read the misspelt section as the intended one, after saying so once: one
        * message instead of one "missing" per required key. Its keys are still

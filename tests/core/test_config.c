@@ -264,6 +264,22 @@ static int one_error_each(void)
         "scalar section");
   /* A misspelt section: one message. */
   CHECK(expect_one(u, with_line(3, "particle:"), "3:1", "particle", "did you mean 'particles'?"), "misspelt section");
+  /* A close sibling that is itself a key of the schema is not a misspelling:
+   * 'temperature' is missing (required here), 'temperatures' is a real key. */
+  {
+    typedef struct { double t, ts; } tt;
+    static const pc_key k2[] = {
+        {"temperature", PC_KEY_QUANTITY, "K", 1, 0, NULL, offsetof(tt, t), NULL, "t"},
+        {"temperatures", PC_KEY_QUANTITY, "K", 1, 0, NULL, offsetof(tt, ts), NULL, "ts"},
+    };
+    static const pc_schema s2 = {"test", k2, 2};
+    pc_cfg *c2 = NULL;
+    tt v;
+    CHECK(pc_cfg_load_string(&ctx, u, "t.yaml", "kind: test\ntemperatures: 300 K\n", &c2) == PC_OK, "load");
+    CHECK(pc_cfg_resolve(c2, &s2, "", &v) == PC_ERR_CONFIG && pc_cfg_ndiag(c2) == 1, "one diag");
+    CHECK(strstr(pc_cfg_diag(c2, 0), "t.yaml:1:1: key 'temperature': required key is missing") != NULL, "%s", pc_cfg_diag(c2, 0));
+    pc_cfg_destroy(&c2);
+  }
   char longlist[2048] = "  stresses: [";
   for (int i = 0; i < 65; i++) strcat(longlist, i ? ", 1 MPa" : "1 MPa");
   strcat(longlist, "]");
