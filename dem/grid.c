@@ -418,7 +418,7 @@ static pc_status make_point(pc_ctx *ctx, pc_cfg *cfg, dem_grid *g, const pc_cfg 
     int seen = 0;
     for (int e = diag0; e < pc_cfg_ndiag(cfg) && !seen; e++) {
       const char *t = strstr(pc_cfg_diag(cfg, e), "): ");
-      if (t && strcmp(t + 3, plain) == 0) seen = 1;
+      if (t && strcmp(t + 3, shown) == 0) seen = 1;
     }
     if (!seen) pc_cfg_error(cfg, at, NULL, "%s", msg);
   }

@@ -145,6 +145,8 @@ int dem_grid_writer_has(const dem_grid_writer *w, int i);
 /* Write the result of a point (copying its store from res->has_file ?
  * tmp_path), then its `complete` attribute, the index, and flush. */
 pc_status dem_grid_writer_put(dem_grid_writer *w, const dem_grid_result *res, const char *tmp_path);
+/* Run metadata of this session under /run (wall time s, status text), flushed. */
+pc_status dem_grid_writer_finish(dem_grid_writer *w, double wall_s, const char *status);
 /* Print the summary table (K/K0 at the grid's stresses, wall time, status). */
 void dem_grid_writer_summary(dem_grid_writer *w, FILE *out);
 /* Counts of points complete / failed in the store. */
@@ -152,6 +154,8 @@ void dem_grid_writer_counts(const dem_grid_writer *w, int *complete, int *failed
 /* Close the store (NULL is a no-op). */
 void dem_grid_writer_close(dem_grid_writer **w);
 
+/* Run metadata of this session under /run (wall time s, status text), flushed. */
+pc_status dem_grid_writer_finish(dem_grid_writer *w, double wall_s, const char *status);
 /* Print the summary table of a grid store (for `propcond info`): reads /index. */
 pc_status dem_grid_print_store(pc_store *st, FILE *out);
 

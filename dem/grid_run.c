@@ -406,33 +406,21 @@ pc_status dem_grid_writer_put(dem_grid_writer *w, const dem_grid_result *res, co
   return s;
 }
 
+pc_status dem_grid_writer_finish(dem_grid_writer *w, double wall_s, const char *status)
+{
+  int c = 0, f = 0;
+  dem_grid_writer_counts(w, &c, &f);
+  PC_TRY(pc_store_write_runinfo(w->st, "/run", wall_s, 0, status));
+  PC_TRY(pc_store_attr_long(w->st, "/run", "points", w->n));
+  PC_TRY(pc_store_attr_long(w->st, "/run", "points_complete", c));
+  PC_TRY(pc_store_attr_long(w->st, "/run", "points_failed", f));
+  return pc_store_flush(w->st);
+}
+
 void dem_grid_writer_summary(dem_grid_writer *w, FILE *out)
 {
-  const dem_grid *g = w->g;
-  int na = dem_grid_naxes(g), ns = dem_grid_nstresses(g);
-  fprintf(out, "%-5s %-16s", "point", "hash");
-  for (int a = 0; a < na; a++) fprintf(out, " %18s", dem_grid_axis_key(g, a));
-  for (int k = 0; k < ns; k++) {
-    char buf[32];
-    snprintf(buf, sizeof buf, "K/K0@%gMPa", dem_grid_stress(g, k) / 1e6);
-    fprintf(out, " %12s", buf);
-  }
-  fprintf(out, " %9s  %s\n", "wall_s", "status");
-  for (int i = 0; i < w->n; i++) {
-    const dem_grid_point *pt = dem_grid_point_at(g, i);
-    fprintf(out, "%-5d %-16s", i + 1, pt->name);
-    for (int a = 0; a < na; a++) fprintf(out, " %18s", pt->value[a]);
-    for (int k = 0; k < ns; k++) {
-      double v = w->kk0[(size_t)i * (size_t)ns + (size_t)k];
-      if (isnan(v)) fprintf(out, " %12s", "-");
-      else fprintf(out, " %12.4f", v);
-    }
-    const char *stt = w->state[i] == ST_COMPLETE ? "complete" : w->state[i] == ST_FAILED ? "failed" : "missing";
-    if (w->state[i]) fprintf(out, " %9.2f  %s", w->wall[i], stt);
-    else fprintf(out, " %9s  %s", "-", stt);
-    if (w->state[i] == ST_FAILED) fprintf(out, ": %s", w->msg[i]);
-    fputc('\n', out);
-  }
+  /* the same table as `propcond info` prints later: from /index */
+  if (dem_grid_print_store(w->st, out) != PC_OK) pc_ctx_clear(w->ctx);
 }
 
 void dem_grid_writer_close(dem_grid_writer **pw)
@@ -454,22 +442,62 @@ pc_status dem_grid_print_store(pc_store *st, FILE *out)
   PC_TRY(pc_store_read_table(st, "/index", &nr, &nc, &d, &cols, &units));
   char *hashes = NULL;
   if (pc_store_read_text(st, "/index_points", &hashes) != PC_OK) pc_ctx_clear(ctx);
-  int ci = -1;
-  for (int c = 0; c < nc; c++)
+  int ci = -1, cw = -1, cp = -1;
+  for (int c = 0; c < nc; c++) {
     if (strcmp(cols[c], "status") == 0) ci = c;
+    if (strcmp(cols[c], "wall_time") == 0) cw = c;
+    if (strcmp(cols[c], "point") == 0) cp = c;
+  }
   int ncomp = 0, nfail = 0;
+  double wall = 0;
   for (size_t r = 0; r < nr && ci >= 0; r++) {
     ncomp += d[r * nc + ci] > 0;
     nfail += d[r * nc + ci] < 0;
+    if (cw >= 0 && d[r * nc + ci] != 0 && isfinite(d[r * nc + cw])) wall += d[r * nc + cw];
   }
-  fprintf(out, "grid: %zu points: %d complete, %d failed, %zu missing\n", nr, ncomp, nfail,
-          nr - (size_t)ncomp - (size_t)nfail);
-  fprintf(out, "%-16s", "hash");
-  for (int c = 0; c < nc; c++) fprintf(out, " %14.14s", cols[c]);
-  fputc('\n', out);
+  fprintf(out, "grid: %zu points: %d complete, %d failed, %zu missing; %.1f s of point runs in all\n", nr, ncomp,
+          nfail, nr - (size_t)ncomp - (size_t)nfail, wall);
+  fprintf(out, "%5s %-16s", "point", "hash");
+  for (int c = 0; c < nc; c++) {
+    if (c == ci || c == cp || strcmp(cols[c], "steps") == 0) continue;
+    char h[96];
+    if (units && units[c][0] && c != cw) snprintf(h, sizeof h, "%s [%s]", cols[c], units[c]);
+    else if (c == cw) snprintf(h, sizeof h, "wall [s]");
+    else snprintf(h, sizeof h, "%s", cols[c]);
+    fprintf(out, " %*s", (int)(strlen(h) > 12 ? strlen(h) : 12), h);
+  }
+  fprintf(out, "  status\n");
   for (size_t r = 0; r < nr; r++) {
-    fprintf(out, "%-16.16s", hashes && strlen(hashes) >= (r + 1) * 17 ? hashes + r * 17 : "?");
-    for (int c = 0; c < nc; c++) fprintf(out, " %14.6g", d[r * nc + c]);
+    char name[17] = "?";
+    if (hashes && strlen(hashes) >= (r + 1) * 17) {
+      memcpy(name, hashes + r * 17, 16);
+      name[16] = '\0';
+    }
+    fprintf(out, "%5zu %-16s", r + 1, name);
+    for (int c = 0; c < nc; c++) {
+      if (c == ci || c == cp || strcmp(cols[c], "steps") == 0) continue;
+      char h[96];
+      if (units && units[c][0] && c != cw) snprintf(h, sizeof h, "%s [%s]", cols[c], units[c]);
+      else if (c == cw) snprintf(h, sizeof h, "wall [s]");
+      else snprintf(h, sizeof h, "%s", cols[c]);
+      int wdt = (int)(strlen(h) > 12 ? strlen(h) : 12);
+      double v = d[r * nc + c];
+      if (isnan(v)) fprintf(out, " %*s", wdt, "-");
+      else if (c == cw) fprintf(out, " %*.2f", wdt, v);
+      else fprintf(out, " %*.5g", wdt, v);
+    }
+    double sv = ci >= 0 ? d[r * nc + ci] : 0;
+    fprintf(out, "  %s", sv > 0 ? "complete" : sv < 0 ? "failed" : "missing");
+    if (sv < 0 && name[0] != '?') {
+      char grp[64], *m = NULL;
+      snprintf(grp, sizeof grp, "/points/%s", name);
+      if (pc_store_get_attr_str(st, grp, "message", &m) == PC_OK) {
+        fprintf(out, ": %.160s", m);
+        pc_free(ctx, m, strlen(m) + 1);
+      } else {
+        pc_ctx_clear(ctx);
+      }
+    }
     fputc('\n', out);
   }
   pc_free(ctx, d, nr * (size_t)nc * sizeof(double));
@@ -592,7 +620,7 @@ pc_status dem_grid_run(pc_ctx *ctx, const dem_grid *g, const char *path, const d
   }
   double t_run = 0;
   int nrun = 0, nfail_now = 0, interrupted = 0;
-  double t0 = pc_now();
+  double t0 = pc_now(), start_unix = (double)time(NULL);
   for (;;) {
     pthread_mutex_lock(&p.mu);
     while (p.taken == p.ndone && p.alive > 0) {
@@ -654,6 +682,18 @@ pc_status dem_grid_run(pc_ctx *ctx, const dem_grid *g, const char *path, const d
     int c, f;
     dem_grid_writer_counts(w, &c, &f);
     if (c + f < n) s = pc_raise(ctx, PC_ERR_INTERRUPTED, "interrupted; rerun to resume (%d of %d points done)", c + f, n);
+  }
+  if (s == PC_OK || s == PC_ERR_INTERRUPTED) {
+    int c, f;
+    dem_grid_writer_counts(w, &c, &f);
+    char txt[96];
+    if (c + f < n) snprintf(txt, sizeof txt, "interrupted (%d of %d points done)", c + f, n);
+    else if (f) snprintf(txt, sizeof txt, "complete (%d of %d points failed)", f, n);
+    else snprintf(txt, sizeof txt, "complete");
+    pc_store_set_start_time(w->st, start_unix);
+    pc_ctx keep = *ctx;
+    if (dem_grid_writer_finish(w, pc_now() - t0, txt) != PC_OK) s = ctx->status;
+    else if (s != PC_OK) *ctx = keep;
   }
 joined:
   for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
