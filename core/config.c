@@ -1372,7 +1372,7 @@ pc_status pc_cfg_resolve(pc_cfg *cfg, const pc_schema *schema, const char *prefi
   if (!prefix || !*prefix) return resolve_keys(cfg, schema, cfg->root, "", cfg->root, target);
   pc_node *cur = cfg->root, *deepest = cfg->root;
   const char *p = prefix;
-  char sofar[PATH_MAX_LEN] = "";
+  char sofar[PATH_MAX_LEN] = "", missing[PATH_MAX_LEN] = "";
   while (cur) {
     const char *dot = strchr(p, '.');
     size_t n = dot ? (size_t)(dot - p) : strlen(p);
@@ -1391,9 +1391,15 @@ pc_status pc_cfg_resolve(pc_cfg *cfg, const pc_schema *schema, const char *prefi
     deepest = cur;
     int i = map_find(cur, seg);
     cur = i >= 0 ? cur->kids[i] : NULL;
+    if (!cur) copy_str(missing, sizeof missing, seg);
     snprintf(sofar, sizeof sofar, "%s", next);
     if (!dot) break;
     p = dot + 1;
+  }
+  if (cur && is_null(cur)) {
+    /* "section:" with nothing under it: an empty section, reported at itself. */
+    cur->used = 1;
+    return resolve_keys(cfg, schema, NULL, prefix, cur, target);
   }
   if (cur && cur->type != PC_NODE_MAP) {
     int before = cfg->diags.n;
@@ -1406,8 +1412,7 @@ pc_status pc_cfg_resolve(pc_cfg *cfg, const pc_schema *schema, const char *prefi
   if (!cur) {
     /* The section is absent: defaults apply, required keys are reported as missing
      * at the deepest map present (a misspelt section name is caught there). */
-    const char *last = strrchr(prefix, '.');
-    int ms = misspelt_sibling(deepest, last ? last + 1 : prefix, NULL);
+    int ms = misspelt_sibling(deepest, missing, NULL);
     if (ms >= 0 && !deepest->kids[ms]->reported && deepest->kids[ms]->type == PC_NODE_MAP) {
       /* Read the misspelt section as the intended one, after saying so once: one
        * message instead of one "missing" per required key. Its keys are still
@@ -1416,7 +1421,7 @@ pc_status pc_cfg_resolve(pc_cfg *cfg, const pc_schema *schema, const char *prefi
       node_path(deepest, path, sizeof path);
       join_path(mk, sizeof mk, path, deepest->keys[ms]->text);
       int before = cfg->diags.n;
-      diag(cfg, deepest->keys[ms], mk, "unknown key; did you mean '%s'?", last ? last + 1 : prefix);
+      diag(cfg, deepest->keys[ms], mk, "unknown key; did you mean '%s'?", missing);
       pc_node *sec = deepest->kids[ms];
       resolve_keys(cfg, schema, sec, prefix, sec, target);
       return raise_config(cfg, before);

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-/* pc-test-cases: good_file load_file one_error_each all_together syntax_errors top_level set_overrides set_errors clone to_yaml_round_trip accessors alloc_failures */
+/* pc-test-cases: good_file load_file one_error_each all_together syntax_errors top_level prefix_resolve set_overrides set_errors clone to_yaml_round_trip accessors alloc_failures */
 
 #define PSI 6894.757293168361
 
@@ -370,6 +370,60 @@ static int top_level(void)
   return PC_TEST_RESULT;
 }
 
+/* A schema resolved under a prefix (a section owned by another module). */
+typedef struct {
+  double d;
+  long n;
+} tsub;
+static const pc_key subkeys[] = {
+    {"diameter", PC_KEY_QUANTITY, "m", 1e-5, 0.01, NULL, offsetof(tsub, d), NULL, "particle diameter"},
+    {"count", PC_KEY_INT, NULL, 1, 1e6, "455", offsetof(tsub, n), NULL, "count"},
+};
+static const pc_schema subschema = {"sub", subkeys, 2};
+
+static int prefix_one(pc_units *u, const char *text, pc_status want_st, const char *want_diag, double want_d)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_cfg *cfg = NULL;
+  tsub v = {0, 0};
+  int ok = pc_cfg_load_string(&ctx, u, "p.yaml", text, &cfg) == PC_OK;
+  pc_status s = pc_cfg_resolve(cfg, &subschema, "base.particles", &v);
+  if (s == PC_OK) s = pc_cfg_check_unknown(cfg);
+  ok = ok && s == want_st;
+  if (want_diag)
+    ok = ok && pc_cfg_ndiag(cfg) == 1 && strncmp(pc_cfg_diag(cfg, 0), want_diag, strlen(want_diag)) == 0;
+  else
+    ok = ok && pc_cfg_ndiag(cfg) == 0 && fabs(v.d - want_d) < 1e-15 && v.n == 455;
+  if (!ok) {
+    fprintf(stderr, "  text:\n%s  status %s, wanted %s '%s'\n", text, pc_status_name(s), pc_status_name(want_st),
+            want_diag ? want_diag : "");
+    dump(cfg);
+  }
+  pc_cfg_destroy(&cfg);
+  return ok;
+}
+
+static int prefix_resolve(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_units *u = units_or_die(&ctx);
+  CHECK(prefix_one(u, "kind: g\nbase:\n  particles:\n    diameter: 0.5 mm\n", PC_OK, NULL, 0.5e-3), "present");
+  CHECK(prefix_one(u, "kind: g\nbase:\n  particle:\n    diameter: 0.5 mm\n", PC_ERR_CONFIG,
+                   "p.yaml:3:3: key 'base.particle': unknown key; did you mean 'particles'?", 0), "misspelt section");
+  CHECK(prefix_one(u, "kind: g\nbase:\n  particles:\n", PC_ERR_CONFIG,
+                   "p.yaml:3:13: key 'base.particles.diameter': required key is missing", 0), "null section");
+  CHECK(prefix_one(u, "kind: g\nbase:\n  other: 1\n", PC_ERR_CONFIG,
+                   "p.yaml:3:3: key 'base.particles.diameter': required key is missing", 0), "absent section");
+  CHECK(prefix_one(u, "kind: g\nbase:\n  particles: [1, 2]\n", PC_ERR_CONFIG,
+                   "p.yaml:3:14: key 'base.particles': expected a map of keys, got a list", 0), "list section");
+  CHECK(prefix_one(u, "kind: g\nbase: 3\n", PC_ERR_CONFIG, "p.yaml:2:7: key 'base': expected a map of keys, got a single value", 0),
+        "scalar parent");
+  pc_units_destroy(&u);
+  return PC_TEST_RESULT;
+}
+
 static int set_overrides(void)
 {
   pc_ctx ctx;
@@ -654,6 +708,7 @@ int main(int argc, char **argv)
       {"all_together", all_together},
       {"syntax_errors", syntax_errors},
       {"top_level", top_level},
+      {"prefix_resolve", prefix_resolve},
       {"set_overrides", set_overrides},
       {"set_errors", set_errors},
       {"clone", clone},
