@@ -51,6 +51,8 @@ static const family families[] = {
      "'1 L' or '3000 md*ft'"},
     {"Pa/m", "", "a pressure gradient", "pressure gradient (e.g. psi/ft, kPa/m)",
      "'0.7 psi/ft' or '16 kPa/m'"},
+    {"kg/m^2", "kg*m^-2|kg/m2", "an areal concentration", "areal concentration (e.g. kg/m^2, lb/ft^2)",
+     "'10 kg/m^2' or '2 lb/ft^2'"},
     {"kg", "", "a mass", "mass (e.g. g, kg)", "'1.5 g'"},
     {"N", "", "a force", "force (e.g. N, kN)", "'10 N'"},
     {"Pa*s", "Pa.s|Pa s", "a viscosity", "viscosity (e.g. Pa*s, cP)", "'0.2 cP'"},

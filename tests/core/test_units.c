@@ -133,6 +133,9 @@ static int rates_and_densities(void)
   CHECK(fails_with(u, "9.81 m/s", "m/s^2", "is a speed (unit 'm/s'); expected an acceleration"), "speed for acceleration");
   CHECK_REL(q(u, "1200 kg/m^3", "kg/m^3"), 1200, 1e-15);
   CHECK_REL(q(u, "2.65 g/cm^3", "kg/m^3"), 2650, 1e-14);
+  /* Proppant areal concentration; 1 lb = 0.45359237 kg exactly. */
+  CHECK_REL(q(u, "2 lb/ft^2", "kg/m^2"), 2 * 0.45359237 / (FT * FT), 1e-12);
+  CHECK(fails_with(u, "2 lb", "kg/m^2", "is a mass (unit 'lb'); expected an areal concentration"), "mass for concentration");
   CHECK_REL(q(u, "80 kJ/mol", "J/mol"), 80000, 1e-15);
   CHECK_REL(q(u, "8.314 J/mol", "J/mol"), 8.314, 1e-15);
   CHECK_REL(q(u, "10 L/s", "m^3/s"), 0.01, 1e-15);
