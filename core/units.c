@@ -195,6 +195,19 @@ static ut_unit *parse_unit(ut_system *sys, const char *text)
   return ut_parse(sys, buf, UT_UTF8);
 }
 
+/* Same physical dimension. ut_are_convertible alone also accepts reciprocal
+ * units (it would turn "2 s" into 0.5 1/s, or "1 degC" into a 1/K value), so the
+ * quotient must be dimensionless as well. Lock held. */
+static int same_dimension(ut_system *sys, const ut_unit *a, const ut_unit *b)
+{
+  if (!ut_are_convertible(a, b)) return 0;
+  ut_unit *q = ut_divide(a, b);
+  if (!q) return 0;
+  int ok = ut_are_convertible(q, ut_get_dimensionless_unit_one(sys));
+  ut_free(q);
+  return ok;
+}
+
 /* Convert `value` from `from` to `to` with the lock held. Returns 0 ok, 1 unknown
  * `from`, 2 unknown `to`, 3 not convertible. */
 static int convert_locked(ut_system *sys, double value, const char *from, const char *to,
@@ -208,7 +221,7 @@ static int convert_locked(ut_system *sys, double value, const char *from, const 
     return 2;
   }
   int rc = 3;
-  if (ut_are_convertible(uf, ut)) {
+  if (same_dimension(sys, uf, ut)) {
     cv_converter *cv = ut_get_converter(uf, ut);
     if (cv) {
       *out = cv_convert_double(cv, value);
@@ -229,7 +242,7 @@ static const family *family_of_given(ut_system *sys, const char *unit)
   const family *found = NULL;
   for (size_t i = 0; i < NFAMILIES && !found; i++) {
     ut_unit *us = ut_parse(sys, families[i].si, UT_ASCII);
-    if (us && ut_are_convertible(ug, us)) found = &families[i];
+    if (us && same_dimension(sys, ug, us)) found = &families[i];
     ut_free(us);
   }
   ut_free(ug);

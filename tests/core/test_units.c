@@ -224,6 +224,15 @@ static int wrong_dimension(void)
   CHECK(fails_with(u, "225 degC", "Pa", "is a temperature"), "temperature for a pressure");
   CHECK(fails_with(u, "3 kg*m", "Pa", "expected a pressure"), "an unnamed dimension");
   CHECK(fails_with(u, "5 a", "s", "is an area"), "'a' is an are, not a year");
+  /* UDUNITS converts between reciprocal units; propcond must not. */
+  CHECK(fails_with(u, "2 s", "1/s", "is a time"), "time for a rate");
+  CHECK(fails_with(u, "6.5e-6 K", "1/K", "is a temperature"), "K for 1/K");
+  CHECK(fails_with(u, "1 degC", "1/K", "is a temperature"), "degC for 1/K");
+  CHECK(fails_with(u, "3 1/m", "m", "expected a length"), "1/m for a length");
+  pc_ctx ctx2;
+  pc_ctx_init(&ctx2);
+  double v = 0;
+  CHECK(pc_units_convert(u, &ctx2, 2.0, "s", "Hz", &v) == PC_ERR_UNITS, "s to Hz must fail, got %g", v);
   pc_units_destroy(&u);
   return PC_TEST_RESULT;
 }
