@@ -173,8 +173,10 @@ static void walk(info_walk *w, const char *path, int indent, int depth)
   pc_store_free_names(w->st, names, n);
 }
 
-/* A grid's points: /points/<id> groups whose `status` attribute (or that of
- * their `run` subgroup) says complete / failed: ...; anything else is incomplete. */
+/* A grid's points: /points/<id> groups. A point is finished only once its
+ * `complete` attribute is 1 (written last, after everything else is flushed:
+ * docs/store.md); its `status` attribute (on the group, or on its `run`
+ * subgroup) then says "complete" or "failed...". Anything else is incomplete. */
 static void count_points(info_walk *w)
 {
   pc_store_objinfo in;
@@ -191,7 +193,12 @@ static void count_points(info_walk *w)
     char p[1024], r[1100];
     snprintf(p, sizeof p, "/points/%s", names[i]);
     snprintf(r, sizeof r, "%s/run", p);
+    long done = 0;
     char *s = NULL;
+    if (pc_store_get_attr_long(w->st, p, "complete", &done) != PC_OK || done != 1) {
+      incomplete++;
+      continue;
+    }
     if (pc_store_get_attr_str(w->st, p, "status", &s) != PC_OK && pc_store_exists(w->st, r))
       pc_store_get_attr_str(w->st, r, "status", &s);
     if (s && strcmp(s, "complete") == 0) complete++;
@@ -200,6 +207,7 @@ static void count_points(info_walk *w)
     free_text(w->ctx, s);
   }
   pc_store_free_names(w->st, names, n);
+  pc_ctx_clear(w->ctx); /* absent attributes above are expected, not errors */
   printf("points:   %d (%d complete, %d failed, %d incomplete)\n", n, complete, failed, incomplete);
 }
 

@@ -81,6 +81,32 @@ nfiles=$(ls "$T/csv/sub" | wc -l)
 [ "$nfiles" -eq 3 ] && ok || bad "export-dir: $nfiles files, want 3 (only tables)"
 if [ "$(cat "$T/csv/sub/results_curve.csv")" = "$want" ]; then ok; else bad "export-dir: results_curve.csv differs from --csv -"; fi
 
+# h5py reads the store as docs/store.md promises (skipped when h5py is absent).
+PY3=
+for c in python3 /usr/bin/python3; do
+  if "$c" -c "import h5py" 2>/dev/null; then PY3=$c; break; fi
+done
+if [ -n "$PY3" ]; then
+  py=$("$PY3" - "$S" <<'PY' 2>&1
+import sys, h5py, numpy as np, math
+with h5py.File(sys.argv[1], "r") as f:
+    assert f.attrs["pc_format"] == "propcond-store" and f.attrs["pc_kind"] == "dem"
+    t = f[f.attrs["pc_main_table"]]
+    assert list(t.attrs["columns"]) == ["strain", "stress_platen_MPa", "void_ratio"], t.attrs["columns"]
+    assert list(t.attrs["units"]) == ["", "MPa", ""]
+    d = np.asarray(t)
+    assert d.shape == (4, 3) and d[0, 1] == 2.385 and d[1, 1] == -1e-300 and math.isnan(d[2, 1])
+    assert "diameter: 0.7 mm" in f["/input/config"].asstr()[()]
+    assert f["/run"].attrs["status"] == "complete" and f["/run"].attrs["wall_time_s"] == 12.5
+print("h5py ok")
+PY
+)
+  [ "$py" = "h5py ok" ] && ok || bad "h5py: $py"
+else
+  echo "skip: python3 h5py not installed (h5py check)"
+  ok
+fi
+
 # Corrupted copies (deterministic bytes at spread offsets): info and export
 # answer 0, 1 or 2 - never a signal, never a hang past the read timeout.
 crashes=0

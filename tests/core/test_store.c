@@ -1,7 +1,7 @@
 /* test_store.c - the HDF5 store: round trips with odd values, h5dump readability,
  * rejection of foreign/truncated files, crash safety of create/commit, append mode,
  * write failures, and allocation-failure injection without leaks. */
-/* pc-test-cases: roundtrip h5dump_reads bad_files interrupted append locked_reader write_failure alloc_failures */
+/* pc-test-cases: roundtrip h5dump_reads bad_files interrupted append copy locked_reader write_failure alloc_failures */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <hdf5.h>
@@ -410,6 +410,50 @@ static int case_append(void)
   return PC_TEST_RESULT;
 }
 
+/* pc_store_copy (grids: a worker's point store into the grid's store): the
+ * subtree with its attributes arrives intact; an existing target is refused. */
+static int case_copy(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  char src_path[256], dst_path[256];
+  scratch(src_path, sizeof src_path, "copy_src.h5");
+  scratch(dst_path, sizeof dst_path, "copy_dst.h5");
+  remove_store(src_path);
+  remove_store(dst_path);
+  CHECK(write_sample(&ctx, src_path) == PC_OK, "sample: %s", ctx.msg);
+  pc_store *src = NULL, *dst = NULL;
+  CHECK(pc_store_open(&ctx, src_path, PC_STORE_READ, &src) == PC_OK, "src: %s", ctx.msg);
+  CHECK(pc_store_open(&ctx, dst_path, PC_STORE_APPEND, &dst) == PC_OK, "dst: %s", ctx.msg);
+  if (!src || !dst) return 1;
+  pc_status s = pc_store_copy(dst, "/points/abc123", src, "/results");
+  CHECK(s == PC_OK, "copy: %s", ctx.msg);
+  CHECK(pc_store_copy(dst, "/points/abc123", src, "/results") != PC_OK, "copy onto an existing path refused");
+  CHECK(pc_store_copy(dst, "/points/x", src, "/nowhere") == PC_ERR_NOT_FOUND, "missing source");
+  pc_store_close(&src);
+  CHECK(pc_store_commit(&dst) == PC_OK, "close dst");
+  CHECK(pc_store_open(&ctx, dst_path, PC_STORE_READ, &dst) == PC_OK, "reopen: %s", ctx.msg);
+  if (!dst) return 1;
+  size_t nr = 0;
+  int nc = 0;
+  double *d = NULL;
+  char **cn = NULL;
+  s = pc_store_read_table(dst, "/points/abc123/curve", &nr, &nc, &d, &cn, NULL);
+  CHECK(s == PC_OK && nr == 4 && nc == 3 && d[1] == 2.385 && isnan(d[7]) && strcmp(cn[1], "stress_platen_MPa") == 0,
+        "copied table");
+  if (s == PC_OK) {
+    pc_free(&ctx, d, nr * (size_t)nc * sizeof *d);
+    pc_store_free_names(dst, cn, nc);
+  }
+  double x = 0;
+  CHECK(pc_store_get_attr_double(dst, "/points/abc123", "odd", &x) == PC_OK && x == 2.385, "copied attribute");
+  pc_store_close(&dst);
+  CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "HDF5 ids left open");
+  remove_store(src_path);
+  remove_store(dst_path);
+  return PC_TEST_RESULT;
+}
+
 /* While a writer holds a store open (flushed), another process: h5dump with
  * HDF5_USE_FILE_LOCKING=FALSE reads it; pc_store_open READ (locking on) is
  * refused with a message telling the user about that variable. */
@@ -588,10 +632,16 @@ static int make_sample(const char *path)
   remove_store(path);
   pc_status s = write_sample(&ctx, path);
   if (s == PC_OK) s = pc_store_open(&ctx, path, PC_STORE_APPEND, &st);
+  /* Points as the grid runner leaves them: `complete` = 1 is written last. */
+  if (s == PC_OK) s = pc_store_attr_long(st, "/points/p0001", "complete", 1);
   if (s == PC_OK) s = pc_store_write_table(st, "/points/p0002/curve", 3, COLS, UNITS, 4, TABLE);
   if (s == PC_OK) s = pc_store_attr_str(st, "/points/p0002", "status", "failed: unstable");
+  if (s == PC_OK) s = pc_store_attr_long(st, "/points/p0002", "complete", 1);
   if (s == PC_OK) s = pc_store_write_runinfo(st, "/points/p0003/run", 1.5, 3, "complete");
+  if (s == PC_OK) s = pc_store_attr_long(st, "/points/p0003", "complete", 1);
+  /* Half-written: a status but no `complete` marker (killed mid-point). */
   if (s == PC_OK) s = pc_store_write_table(st, "/points/p0004/curve", 3, COLS, UNITS, 2, TABLE);
+  if (s == PC_OK) s = pc_store_attr_str(st, "/points/p0004", "status", "complete");
   if (s == PC_OK) s = pc_store_commit(&st);
   pc_store_close(&st);
   if (s != PC_OK) fprintf(stderr, "make-sample: %s\n", ctx.msg);
@@ -615,7 +665,8 @@ int main(int argc, char **argv)
   const pc_test_case cases[] = {
       {"roundtrip", case_roundtrip},         {"h5dump_reads", case_h5dump_reads},
       {"bad_files", case_bad_files},         {"interrupted", case_interrupted},
-      {"append", case_append},               {"locked_reader", case_locked_reader},
+      {"append", case_append},               {"copy", case_copy},
+      {"locked_reader", case_locked_reader},
       {"write_failure", case_write_failure}, {"alloc_failures", case_alloc_failures},
   };
   return pc_test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
