@@ -4,12 +4,14 @@
 #include "cli.h"
 
 extern const pc_cli_command pc_cmd_check;
+extern const pc_cli_command pc_cmd_fit;
 extern const pc_cli_command pc_cmd_info;
 extern const pc_cli_command pc_cmd_export;
 extern const pc_cli_command pc_cmd_single_particle;
 
 const pc_cli_command *const pc_cli_commands[] = {
     &pc_cmd_check,
+    &pc_cmd_fit,
     &pc_cmd_info,
     &pc_cmd_export,
     &pc_cmd_single_particle,

@@ -64,6 +64,9 @@ size_t sur_dataset_ncurves(const sur_dataset *ds);
 pc_status sur_dataset_curve(const sur_dataset *ds, size_t i, sur_curve_info *info, size_t *n,
                             const double **stress, const double **void_ratio, const double **strain,
                             const double **k_ratio);
+/* Mark curve i held out (1) or fitted (0): e.g. a reader's caller holding out
+ * whole grid points. PC_ERR_INVALID for a bad index. */
+pc_status sur_dataset_set_holdout(sur_dataset *ds, size_t i, int holdout);
 /* FNV-1a hash of every input and array, in order: stored with a fitted model. */
 unsigned long long sur_dataset_hash(const sur_dataset *ds);
 /* Append every point found under `group` (normally "/points") of a grid store.

@@ -100,6 +100,13 @@ pc_status sur_dataset_curve(const sur_dataset *ds, size_t i, sur_curve_info *inf
   return PC_OK;
 }
 
+pc_status sur_dataset_set_holdout(sur_dataset *ds, size_t i, int holdout)
+{
+  if (!ds || i >= ds->n) return PC_ERR_INVALID;
+  ds->c[i].info.holdout = holdout != 0;
+  return PC_OK;
+}
+
 unsigned long long sur_dataset_hash(const sur_dataset *ds)
 {
   unsigned long long h = PC_HASH_INIT;

@@ -628,33 +628,62 @@ pc_status sur_model_refine(pc_ctx *ctx, const sur_model *m, double stress, int n
   if (!(stress >= 0 && stress <= m->smax))
     return pc_raise(ctx, PC_ERR_OUT_OF_DOMAIN, "refine: stress %g Pa outside [0, %g]", stress, m->smax);
   *nout = 0;
-  for (size_t idx = 0; idx < m->nnodes; idx++) {
+  /* K/K0 1-sigma at every tensor node inside the grid box, then a greedy pick
+   * of the largest with a separation of 0.2 of each axis span between picks
+   * (otherwise every pick lands in the same corner). */
+  size_t nn = m->nnodes;
+  double *e = pc_malloc(ctx, nn * sizeof(double));
+  if (!e) return PC_ERR_NOMEM;
+  for (size_t idx = 0; idx < nn; idx++) {
     size_t r = idx;
+    double tc[3];
+    e[idx] = -1;
+    int inside = 1;
+    for (int k = 0; k < 3; k++) {
+      size_t i = r % (size_t)m->nn[k];
+      r /= (size_t)m->nn[k];
+      tc[k] = m->nn[k] == 1 ? m->ax_lo[k] : m->q_lo[k] + (double)i / m->hinv[k];
+      if (tc[k] < m->ax_lo[k] - 1e-12 || tc[k] > m->ax_hi[k] + 1e-12) inside = 0;
+    }
+    sur_point p = {exp(tc[0]), exp(tc[1]), tc[2]};
+    sur_answer a;
+    if (inside && sur_query(m, &p, stress, &a) == PC_OK) e[idx] = a.k_ratio_err;
+  }
+  while (*nout < nmax) {
+    size_t best = nn;
+    for (size_t idx = 0; idx < nn; idx++) {
+      if (e[idx] < 0 || (best < nn && e[idx] <= e[best])) continue;
+      double tc[3];
+      size_t r = idx;
+      for (int k = 0; k < 3; k++) {
+        size_t i = r % (size_t)m->nn[k];
+        r /= (size_t)m->nn[k];
+        tc[k] = m->nn[k] == 1 ? m->ax_lo[k] : m->q_lo[k] + (double)i / m->hinv[k];
+      }
+      int far = 1;
+      for (int j = 0; j < *nout && far; j++) {
+        double pj[3] = {log(pts[j].diameter), log(pts[j].sigma0), pts[j].weibull_m}, d2 = 0;
+        for (int k = 0; k < 3; k++) {
+          double span = m->ax_hi[k] - m->ax_lo[k];
+          if (span > 0) d2 += (tc[k] - pj[k]) * (tc[k] - pj[k]) / (span * span);
+        }
+        if (d2 < 0.2 * 0.2) far = 0;
+      }
+      if (far) best = idx;
+    }
+    if (best == nn) break;
+    size_t r = best;
     double tc[3];
     for (int k = 0; k < 3; k++) {
       size_t i = r % (size_t)m->nn[k];
       r /= (size_t)m->nn[k];
       tc[k] = m->nn[k] == 1 ? m->ax_lo[k] : m->q_lo[k] + (double)i / m->hinv[k];
-      if (tc[k] < m->ax_lo[k] - 1e-12 || tc[k] > m->ax_hi[k] + 1e-12) goto next; /* inside the grid only */
     }
-    {
-      sur_point p = {exp(tc[0]), exp(tc[1]), tc[2]};
-      sur_answer a;
-      if (sur_query(m, &p, stress, &a) != PC_OK) continue;
-      double e = a.k_ratio_err;
-      int pos = *nout;
-      while (pos > 0 && err[pos - 1] < e) pos--;
-      if (pos >= nmax) continue;
-      int last = *nout < nmax ? *nout : nmax - 1;
-      for (int j = last; j > pos; j--) {
-        err[j] = err[j - 1];
-        pts[j] = pts[j - 1];
-      }
-      err[pos] = e;
-      pts[pos] = p;
-      if (*nout < nmax) (*nout)++;
-    }
-  next:;
+    pts[*nout] = (sur_point){exp(tc[0]), exp(tc[1]), tc[2]};
+    err[*nout] = e[best];
+    e[best] = -1;
+    (*nout)++;
   }
+  pc_free(ctx, e, nn * sizeof(double));
   return PC_OK;
 }

@@ -1,0 +1,231 @@
+/* cmd_fit.c - `propcond fit STORE.h5 -o SURR.h5`: fits the surrogate to a grid
+ * store's curves, prints the measured error table (LOO, held-out, in-sample,
+ * next to the DEM's seed-to-seed scatter, per stress band) and stores the
+ * model; --refine N proposes where the grid needs points next. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "pc_store.h"
+#include "sur.h"
+
+typedef struct {
+  pc_cli_common common;
+  const char *form;    /* --form NAME|auto */
+  const char *interp;  /* --interp NAME|auto */
+  long refine;         /* --refine N */
+  const char *refine_out; /* --refine-out FILE (default stdout) */
+  const char *group;   /* --points GROUP */
+  long holdout_every;  /* --holdout-every K */
+} fit_opts;
+
+static void print_cell_head(void)
+{
+  printf("  %-10s %6s  %-17s %-17s  %s\n", "band MPa", "n", "K/K0 rmse / max", "strain rmse / max",
+         "e rmse");
+}
+
+static void print_cells(const char *what, const sur_err_cell *c)
+{
+  printf(" %s\n", what);
+  print_cell_head();
+  for (int b = 0; b < SUR_NBANDS; b++) {
+    char band[32];
+    if (b == SUR_NBANDS - 1) snprintf(band, sizeof band, "%g+", sur_band_edges[b] / 1e6);
+    else snprintf(band, sizeof band, "%g-%g", sur_band_edges[b] / 1e6, sur_band_edges[b + 1] / 1e6);
+    if (!c[b].n) {
+      printf("  %-10s %6ld  (no records)\n", band, c[b].n);
+      continue;
+    }
+    printf("  %-10s %6ld  %.5f / %.5f  %.5f / %.5f  %.5f\n", band, c[b].n, c[b].rmse[SUR_Q_K],
+           c[b].max[SUR_Q_K], c[b].rmse[SUR_Q_STRAIN], c[b].max[SUR_Q_STRAIN], c[b].rmse[SUR_Q_E]);
+  }
+}
+
+static void print_report(const sur_model *m, const char *src, size_t ncurves)
+{
+  int c = sur_model_chosen(m);
+  const sur_err_row *r = sur_model_row(m, c);
+  double lo[3], hi[3], smax;
+  sur_model_domain(m, lo, hi, &smax);
+  printf("surrogate fitted to %zu curves of %s\n", ncurves, src);
+  printf("domain: d %.4g-%.4g mm, sigma0 %.4g-%.4g MPa, m %.4g-%.4g, stress 0-%.4g MPa\n", lo[0] * 1e3,
+         hi[0] * 1e3, lo[1] / 1e6, hi[1] / 1e6, lo[2], hi[2], smax / 1e6);
+  printf("candidates (score: leave-one-grid-point-out RMSE of K/K0, all bands):\n");
+  for (int i = 0; i < sur_model_nrows(m); i++) {
+    const sur_err_row *q = sur_model_row(m, i);
+    if (q->ok) printf("  %-18s %-8s %.5f%s\n", q->form, q->interp, q->score, i == c ? "  <- chosen" : "");
+    else printf("  %-18s %-8s (could not be fitted)\n", q->form, q->interp);
+  }
+  printf("error of %s/%s (absolute, 1 sigma of K/K0 and strain):\n", r->form, r->interp);
+  print_cells("leave-one-grid-point-out (all seeds of a point held out together):", r->loo);
+  print_cells("held-out curves (not used in the fit):", r->hold);
+  print_cells("in-sample:", r->fit);
+  print_cells("DEM seed-to-seed scatter (the floor; std over seeds):", sur_model_seed_scatter(m));
+  printf("tensor-grid precomputation: max |K/K0 difference| to the direct interpolator %.2g\n",
+         sur_model_tensor_error(m));
+}
+
+static int write_refine(pc_cli_env *env, const sur_model *m, long n, const char *path)
+{
+  double lo[3], hi[3], smax;
+  sur_model_domain(m, lo, hi, &smax);
+  double stress = smax < 35e6 ? smax : 35e6;
+  sur_point *pts = calloc((size_t)n, sizeof *pts);
+  double *err = calloc((size_t)n, sizeof *err);
+  int got = 0;
+  if (!pts || !err || sur_model_refine(env->ctx, m, stress, (int)n, pts, err, &got) != PC_OK) {
+    free(pts);
+    free(err);
+    return pc_cli_fail(env, "refine");
+  }
+  FILE *f = path ? fopen(path, "w") : stdout;
+  if (!f) {
+    fprintf(stderr, "propcond fit: error: cannot write %s\n", path);
+    free(pts);
+    free(err);
+    return PC_EXIT_FAILED;
+  }
+  fprintf(f, "# propcond fit --refine %ld: the %d points of the fitted box where the surrogate's\n", n, got);
+  fprintf(f, "# K/K0 error estimate at %.4g MPa is largest (picks at least 0.2 of an axis span apart):\n",
+          stress / 1e6);
+  for (int i = 0; i < got; i++)
+    fprintf(f, "#   d %.4g mm, sigma0 %.4g MPa, m %.4g: K/K0 1-sigma %.4f\n", pts[i].diameter * 1e3,
+            pts[i].sigma0 / 1e6, pts[i].weibull_m, err[i]);
+  fprintf(f, "# A grid is a product of axes: the axes below contain these points (and their\n");
+  fprintf(f, "# cross terms). Set `base` to the scene of the grid that was fitted.\n");
+  fprintf(f, "kind: grid\nbase: BASE.yaml\naxes:\n  particles.diameter: [");
+  for (int i = 0, k = 0; i < got; i++) {
+    int dup = 0;
+    for (int j = 0; j < i; j++) dup |= pts[j].diameter == pts[i].diameter;
+    if (!dup) fprintf(f, "%s%.4g mm", k++ ? ", " : "", pts[i].diameter * 1e3);
+  }
+  fprintf(f, "]\n  breakage.sigma0: [");
+  for (int i = 0, k = 0; i < got; i++) {
+    int dup = 0;
+    for (int j = 0; j < i; j++) dup |= pts[j].sigma0 == pts[i].sigma0;
+    if (!dup) fprintf(f, "%s%.4g MPa", k++ ? ", " : "", pts[i].sigma0 / 1e6);
+  }
+  fprintf(f, "]\n  seed: [1, 2, 3]\n");
+  if (path) fclose(f);
+  free(pts);
+  free(err);
+  return PC_EXIT_OK;
+}
+
+static int run_fit(pc_cli_env *env, void *vopts)
+{
+  fit_opts *o = vopts;
+  const char *src = o->common.pos[0];
+  if (!o->common.output && o->refine <= 0) {
+    fprintf(stderr, "propcond fit: error: give -o SURR.h5 (and/or --refine N)\n");
+    return PC_EXIT_USAGE;
+  }
+  if (o->form && strcmp(o->form, "auto") && !sur_form_find(o->form)) {
+    fprintf(stderr, "propcond fit: error: --form %s: unknown (allowed: auto", o->form);
+    for (int i = 0; i < sur_form_count(); i++) fprintf(stderr, ", %s", sur_form_name(sur_form_at(i)));
+    fprintf(stderr, ")\n");
+    return PC_EXIT_USAGE;
+  }
+  if (o->interp && strcmp(o->interp, "auto") && !sur_interp_find(o->interp)) {
+    fprintf(stderr, "propcond fit: error: --interp %s: unknown (allowed: auto", o->interp);
+    for (int i = 0; i < sur_interp_count(); i++) fprintf(stderr, ", %s", sur_interp_name(sur_interp_at(i)));
+    fprintf(stderr, ")\n");
+    return PC_EXIT_USAGE;
+  }
+  double t0 = pc_now();
+  pc_store *in = NULL;
+  if (pc_store_open(env->ctx, src, PC_STORE_READ, &in) != PC_OK) {
+    fprintf(stderr, "propcond: error: %s\n", env->ctx->msg);
+    return PC_EXIT_USAGE;
+  }
+  sur_dataset *ds = NULL;
+  sur_model *m = NULL;
+  int rc = PC_EXIT_OK;
+  if (sur_dataset_create(env->ctx, &ds) != PC_OK ||
+      sur_dataset_read_store(ds, in, o->group ? o->group : "/points") != PC_OK) {
+    rc = pc_cli_fail(env, src);
+    goto out;
+  }
+  pc_store_close(&in);
+  if (o->holdout_every > 1) {
+    /* every K-th distinct grid point (all its seeds), in the store's order */
+    size_t nc = sur_dataset_ncurves(ds);
+    int ng = 0;
+    int *g = calloc(nc ? nc : 1, sizeof *g);
+    for (size_t i = 0; g && i < nc; i++) {
+      sur_curve_info a, b;
+      sur_dataset_curve(ds, i, &a, NULL, NULL, NULL, NULL, NULL);
+      g[i] = -1;
+      for (size_t j = 0; j < i && g[i] < 0; j++) {
+        sur_dataset_curve(ds, j, &b, NULL, NULL, NULL, NULL, NULL);
+        if (a.diameter == b.diameter && a.sigma0 == b.sigma0 && a.weibull_m == b.weibull_m) g[i] = g[j];
+      }
+      if (g[i] < 0) g[i] = ng++;
+      if (g[i] % o->holdout_every == o->holdout_every - 1) sur_dataset_set_holdout(ds, i, 1);
+    }
+    free(g);
+  }
+  sur_fit_params fp;
+  sur_fit_defaults(&fp);
+  fp.form = o->form;
+  fp.interp = o->interp;
+  if (sur_fit(env->ctx, ds, &fp, &m) != PC_OK) {
+    rc = pc_cli_fail(env, "fit");
+    goto out;
+  }
+  if (!o->common.quiet) print_report(m, src, sur_dataset_ncurves(ds));
+  if (o->common.output) {
+    pc_store *st = NULL;
+    pc_status s = pc_store_create(env->ctx, o->common.output, &st);
+    if (s == PC_OK) s = sur_save(m, st, "/surrogate");
+    if (s == PC_OK) s = pc_store_attr_str(st, "/", "pc_kind", "surrogate");
+    if (s == PC_OK) s = pc_store_attr_str(st, "/", "pc_main_table", "/surrogate/errors");
+    if (s == PC_OK) s = pc_store_attr_str(st, "/surrogate", "source", src);
+    if (s == PC_OK) s = pc_store_write_runinfo(st, "/run", pc_now() - t0, 0, "complete");
+    if (s == PC_OK) s = pc_store_commit(&st);
+    pc_store_close(&st);
+    if (s != PC_OK) {
+      rc = pc_cli_fail(env, o->common.output);
+      goto out;
+    }
+  }
+  if (o->refine > 0) rc = write_refine(env, m, o->refine, o->refine_out);
+out:
+  pc_store_close(&in);
+  sur_model_destroy(&m);
+  sur_dataset_destroy(&ds);
+  return rc;
+}
+
+static const pc_cli_opt fit_options[] = {
+    {0, "form", PC_OPT_STRING, offsetof(fit_opts, form), "NAME", "curve form, or auto (chosen by LOO error; default)"},
+    {0, "interp", PC_OPT_STRING, offsetof(fit_opts, interp), "NAME",
+     "interpolator across the grid: loglin, logquad, gp, or auto (default)"},
+    {0, "refine", PC_OPT_INT, offsetof(fit_opts, refine), "N",
+     "propose N points where the error estimate is largest, as a grid config"},
+    {0, "refine-out", PC_OPT_STRING, offsetof(fit_opts, refine_out), "FILE",
+     "write the --refine grid config to FILE (default: stdout)"},
+    {0, "holdout-every", PC_OPT_INT, offsetof(fit_opts, holdout_every), "K",
+     "hold every K-th grid point (all its seeds) out of the fit, to measure held-out error"},
+    {0, "points", PC_OPT_STRING, offsetof(fit_opts, group), "GROUP", "group holding the points (default /points)"},
+};
+
+const pc_cli_command pc_cmd_fit = {
+    .name = "fit",
+    .summary = "fit the surrogate to a grid store and report its measured error",
+    .usage = "STORE.h5 -o SURR.h5 [--form NAME] [--interp NAME] [--refine N]",
+    .description = "Reads every complete point of STORE.h5 (one DEM curve per point and seed), fits\n"
+                   "the reduced model of each curve (void ratio, strain and K/K0 against stress),\n"
+                   "interpolates its parameters across diameter, strength and Weibull modulus, and\n"
+                   "chooses form and interpolator by leave-one-grid-point-out error. Prints that\n"
+                   "error per stress band beside the held-out error and the DEM's seed-to-seed\n"
+                   "scatter, and writes the model to SURR.h5 (group /surrogate). docs/surrogate.md.",
+    .opts = fit_options,
+    .nopts = (int)(sizeof fit_options / sizeof fit_options[0]),
+    .opts_size = sizeof(fit_opts),
+    .min_pos = 1,
+    .max_pos = 1,
+    .run = run_fit,
+};
