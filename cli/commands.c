@@ -4,6 +4,8 @@
 #include "cli.h"
 
 extern const pc_cli_command pc_cmd_check;
+extern const pc_cli_command pc_cmd_rank;
+extern const pc_cli_command pc_cmd_table;
 extern const pc_cli_command pc_cmd_fit;
 extern const pc_cli_command pc_cmd_info;
 extern const pc_cli_command pc_cmd_export;
@@ -11,6 +13,8 @@ extern const pc_cli_command pc_cmd_single_particle;
 
 const pc_cli_command *const pc_cli_commands[] = {
     &pc_cmd_check,
+    &pc_cmd_rank,
+    &pc_cmd_table,
     &pc_cmd_fit,
     &pc_cmd_info,
     &pc_cmd_export,

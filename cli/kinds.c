@@ -3,10 +3,13 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cpl_rank.h"
 #include "frm_single.h"
 
 const pc_cli_kind pc_cli_kinds[] = {
     {"single_particle", "single-particle crushing tests", dem_sp_cfg_check},
+    {"rank", "ranking of candidate proppants over an operating life (coupling)", cpl_study_cfg_check},
+    {"table", "conductivity tables of candidate proppants (coupling)", cpl_study_cfg_check},
     {NULL, NULL, NULL},
 };
 

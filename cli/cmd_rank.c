@@ -1,0 +1,163 @@
+/* cmd_rank.c - `propcond rank CONFIG [--surrogate SURR.h5] -o RANK.h5`:
+ * integrates every candidate proppant of a `kind: rank` config over the
+ * operating life and prints the ranking (text; CSV and Markdown on request),
+ * writing it with each candidate's trajectory and CVODE statistics to HDF5. */
+#include <stddef.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "cpl_rank.h"
+#include "pc_store.h"
+#include "sur.h"
+
+typedef struct {
+  pc_cli_common common;
+  const char *surrogate;
+  const char *csv;
+  const char *markdown;
+} rank_opts;
+
+/* Shared with cmd_table.c through this small header-less pair. */
+int pc_cpl_open_response(pc_cli_env *env, const char *surr_path, cpl_study *s, sur_model **sm,
+                         cpl_response *resp, char *name, size_t name_size);
+
+int pc_cpl_open_response(pc_cli_env *env, const char *surr_path, cpl_study *s, sur_model **sm,
+                         cpl_response *resp, char *name, size_t name_size)
+{
+  *sm = NULL;
+  if (!surr_path) {
+    snprintf(name, name_size,
+             "analytic no-DEM estimate (Weibull crushing + Hertzian compaction + Kozeny-Carman, calibrated on "
+             "the CARBOHSP bauxite table; lower fidelity than a DEM-fitted surrogate; stated K error %.0f %%)",
+             100 * s->analytic.k_rel_err);
+    *resp = (cpl_response){cpl_response_analytic, &s->analytic, name};
+    return PC_EXIT_OK;
+  }
+  pc_store *st = NULL;
+  if (pc_store_open(env->ctx, surr_path, PC_STORE_READ, &st) != PC_OK) return pc_cli_fail(env, "opening the surrogate");
+  pc_status r = sur_load(env->ctx, st, "/surrogate", sm);
+  pc_store_close(&st);
+  if (r != PC_OK) return pc_cli_fail(env, "loading the surrogate (group /surrogate)");
+  double lo[3], hi[3], smax;
+  sur_model_domain(*sm, lo, hi, &smax);
+  snprintf(name, name_size,
+           "surrogate %s (DEM-fitted; domain d %.3g-%.3g mm, sigma0 %.3g-%.3g MPa, m %.3g-%.3g, stress <= %.3g MPa)",
+           surr_path, lo[0] * 1e3, hi[0] * 1e3, lo[1] / 1e6, hi[1] / 1e6, lo[2], hi[2], smax / 1e6);
+  *resp = (cpl_response){cpl_response_surrogate, *sm, name};
+  return PC_EXIT_OK;
+}
+
+static int write_text_file(pc_cli_env *env, const char *path, cpl_format fmt, const cpl_rank_entry *e, int n,
+                           const cpl_study *s, const char *name)
+{
+  FILE *f = strcmp(path, "-") == 0 ? stdout : fopen(path, "w");
+  if (!f) {
+    pc_raise(env->ctx, PC_ERR_IO, "cannot write '%s'", path);
+    return pc_cli_fail(env, "writing the ranking");
+  }
+  cpl_rank_print(f, fmt, e, n, &s->model, &s->rank, name);
+  if (f != stdout && fclose(f) != 0) {
+    pc_raise(env->ctx, PC_ERR_IO, "error closing '%s'", path);
+    return pc_cli_fail(env, "writing the ranking");
+  }
+  return PC_EXIT_OK;
+}
+
+static int run_rank(pc_cli_env *env, void *vopts)
+{
+  rank_opts *o = vopts;
+  pc_ctx *ctx = env->ctx;
+  pc_cfg *cfg = NULL;
+  int rc = pc_cli_load_config(env, o->common.pos[0], &o->common.set, &cfg);
+  if (rc != PC_EXIT_OK) {
+    pc_cfg_destroy(&cfg);
+    return rc;
+  }
+  cpl_study *s = pc_malloc(ctx, sizeof *s);
+  cpl_rank_entry *e = NULL;
+  sur_model *sm = NULL;
+  char name[512];
+  if (!s) {
+    pc_cfg_destroy(&cfg);
+    return pc_cli_fail(env, "rank");
+  }
+  if (cpl_study_resolve(cfg, s) != PC_OK) {
+    pc_cfg_print_diags(cfg, stderr);
+    rc = PC_EXIT_USAGE;
+    goto out;
+  }
+  ctx->interrupt = env->interrupted;
+  cpl_response resp;
+  rc = pc_cpl_open_response(env, o->surrogate, s, &sm, &resp, name, sizeof name);
+  if (rc != PC_EXIT_OK) goto out;
+  if (!o->common.quiet) fprintf(stderr, "propcond rank: pack response: %s\n", name);
+  e = pc_calloc(ctx, (size_t)s->ncand, sizeof *e);
+  if (!e) {
+    rc = pc_cli_fail(env, "rank");
+    goto out;
+  }
+  for (int i = 0; i < s->ncand; i++) e[i].pp = s->cand[i];
+  double t0 = pc_now();
+  if (cpl_rank_run(ctx, &s->model, &resp, &s->rank, e, s->ncand, o->common.quiet) != PC_OK) {
+    rc = pc_cli_fail(env, "rank");
+    goto out;
+  }
+  double wall = pc_now() - t0;
+  cpl_rank_print(stdout, CPL_FMT_TEXT, e, s->ncand, &s->model, &s->rank, name);
+  int nfail = 0;
+  for (int i = 0; i < s->ncand; i++) nfail += !e[i].ok;
+  if (nfail) fprintf(stderr, "propcond rank: %d of %d candidates could not be evaluated (see the table)\n", nfail, s->ncand);
+  if (o->csv && (rc = write_text_file(env, o->csv, CPL_FMT_CSV, e, s->ncand, s, name)) != PC_EXIT_OK) goto out;
+  if (o->markdown && (rc = write_text_file(env, o->markdown, CPL_FMT_MARKDOWN, e, s->ncand, s, name)) != PC_EXIT_OK)
+    goto out;
+  if (o->common.output) {
+    pc_store *st = NULL;
+    if (pc_store_create(ctx, o->common.output, &st) != PC_OK ||
+        cpl_rank_write(st, "/rank", e, s->ncand, &s->model, &s->rank, name) != PC_OK ||
+        pc_store_write_text(st, "/rank/config", pc_cfg_text(cfg)) != PC_OK ||
+        pc_store_attr_str(st, "/", "pc_main_table", "/rank/ranking") != PC_OK ||
+        pc_store_write_runinfo(st, "/rank", wall, 0, nfail ? "complete with failed candidates" : "complete") != PC_OK) {
+      rc = pc_cli_fail(env, "writing the store");
+      pc_store_close(&st);
+      goto out;
+    }
+    if (pc_store_commit(&st) != PC_OK) rc = pc_cli_fail(env, "committing the store");
+  }
+out:
+  if (e) {
+    cpl_rank_free(ctx, e, s->ncand);
+    pc_free(ctx, e, (size_t)s->ncand * sizeof *e);
+  }
+  sur_model_destroy(&sm);
+  pc_free(ctx, s, sizeof *s);
+  pc_cfg_destroy(&cfg);
+  return rc;
+}
+
+static const pc_cli_opt rank_cli_opts[] = {
+    {0, "surrogate", PC_OPT_STRING, offsetof(rank_opts, surrogate), "SURR.h5",
+     "pack response from a fitted surrogate (group /surrogate); default: the analytic no-DEM estimate"},
+    {0, "csv", PC_OPT_STRING, offsetof(rank_opts, csv), "FILE|-", "also write the ranking as CSV"},
+    {0, "markdown", PC_OPT_STRING, offsetof(rank_opts, markdown), "FILE|-", "also write the ranking as Markdown"},
+};
+
+const pc_cli_command pc_cmd_rank = {
+    .name = "rank",
+    .summary = "rank candidate proppants by the conductivity they keep over a FORGE operating life",
+    .usage = "CONFIG [--surrogate SURR.h5] [-o RANK.h5] [--csv FILE] [--markdown FILE] [--set KEY=VALUE]...",
+    .description =
+        "Integrates, with CVODE (BDF), the closure stress and conductivity of every candidate\n"
+        "(proppant type x mesh) of a `kind: rank` config over the schedule of operations, and\n"
+        "prints the ranking: conductivity at 1 d, 30 d, 1, 5, 20 y, life average, time to the\n"
+        "threshold, hydraulic impedance at the circulation rate, and which ranks lie within the\n"
+        "model's error (every candidate is also run at -1/+1 sigma of the pack response).\n"
+        "Without --surrogate the pack response is the analytic no-DEM estimate (lower fidelity;\n"
+        "docs/coupling.md). With -o, writes /rank/ranking and each candidate's trajectory.",
+    .opts = rank_cli_opts,
+    .nopts = (int)(sizeof rank_cli_opts / sizeof rank_cli_opts[0]),
+    .opts_size = sizeof(rank_opts),
+    .min_pos = 1,
+    .max_pos = 1,
+    .run = run_rank,
+};

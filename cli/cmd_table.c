@@ -1,0 +1,135 @@
+/* cmd_table.c - `propcond table CONFIG -o TABLE.h5`: conductivity tables in
+ * the industry's form (closure stress 2,000-14,000 psi rows x candidate
+ * columns, md ft; a darcy permeability companion) at a temperature and at
+ * the reference 50 h and long-term times, from the coupling model run at
+ * constant stress; text, CSV, Markdown and HDF5. */
+#include <stddef.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "cpl_rank.h"
+#include "pc_store.h"
+#include "sur.h"
+
+typedef struct {
+  pc_cli_common common;
+  const char *surrogate;
+  const char *csv;
+  const char *markdown;
+} table_opts;
+
+int pc_cpl_open_response(pc_cli_env *env, const char *surr_path, cpl_study *s, sur_model **sm,
+                         cpl_response *resp, char *name, size_t name_size);
+
+static int write_file(pc_cli_env *env, const char *path, cpl_format fmt, const cpl_study *s, const double *cond,
+                      const double *perm, const char *name)
+{
+  FILE *f = strcmp(path, "-") == 0 ? stdout : fopen(path, "w");
+  if (!f) {
+    pc_raise(env->ctx, PC_ERR_IO, "cannot write '%s'", path);
+    return pc_cli_fail(env, "writing the table");
+  }
+  cpl_table_print(f, fmt, &s->table, s->cand, s->ncand, cond, perm, name);
+  if (f != stdout && fclose(f) != 0) {
+    pc_raise(env->ctx, PC_ERR_IO, "error closing '%s'", path);
+    return pc_cli_fail(env, "writing the table");
+  }
+  return PC_EXIT_OK;
+}
+
+static int run_table(pc_cli_env *env, void *vopts)
+{
+  table_opts *o = vopts;
+  pc_ctx *ctx = env->ctx;
+  pc_cfg *cfg = NULL;
+  int rc = pc_cli_load_config(env, o->common.pos[0], &o->common.set, &cfg);
+  if (rc != PC_EXIT_OK) {
+    pc_cfg_destroy(&cfg);
+    return rc;
+  }
+  cpl_study *s = pc_malloc(ctx, sizeof *s);
+  double *cond = NULL, *perm = NULL;
+  size_t nv = 0;
+  sur_model *sm = NULL;
+  char name[512];
+  if (!s) {
+    pc_cfg_destroy(&cfg);
+    return pc_cli_fail(env, "table");
+  }
+  if (cpl_study_resolve(cfg, s) != PC_OK) {
+    pc_cfg_print_diags(cfg, stderr);
+    rc = PC_EXIT_USAGE;
+    goto out;
+  }
+  ctx->interrupt = env->interrupted;
+  cpl_response resp;
+  rc = pc_cpl_open_response(env, o->surrogate, s, &sm, &resp, name, sizeof name);
+  if (rc != PC_EXIT_OK) goto out;
+  nv = (size_t)s->table.times.n * (size_t)s->table.stresses.n * (size_t)s->ncand;
+  cond = pc_calloc(ctx, nv ? nv : 1, sizeof(double));
+  perm = pc_calloc(ctx, nv ? nv : 1, sizeof(double));
+  if (!cond || !perm) {
+    rc = pc_cli_fail(env, "table");
+    goto out;
+  }
+  double t0 = pc_now();
+  if (cpl_table_run(ctx, &s->model, &resp, &s->table, s->cand, s->ncand, cond, perm) != PC_OK) {
+    rc = pc_cli_fail(env, "table");
+    goto out;
+  }
+  if (ctx->status != PC_OK) {
+    fprintf(stderr, "propcond table: some cells could not be computed (shown as '-'); first: %s\n", ctx->msg);
+    pc_ctx_clear(ctx);
+  }
+  double wall = pc_now() - t0;
+  cpl_table_print(stdout, CPL_FMT_TEXT, &s->table, s->cand, s->ncand, cond, perm, name);
+  if (o->csv && (rc = write_file(env, o->csv, CPL_FMT_CSV, s, cond, perm, name)) != PC_EXIT_OK) goto out;
+  if (o->markdown && (rc = write_file(env, o->markdown, CPL_FMT_MARKDOWN, s, cond, perm, name)) != PC_EXIT_OK)
+    goto out;
+  if (o->common.output) {
+    pc_store *st = NULL;
+    if (pc_store_create(ctx, o->common.output, &st) != PC_OK ||
+        cpl_table_write(st, "/table", &s->table, s->cand, s->ncand, cond, perm) != PC_OK ||
+        pc_store_attr_str(st, "/table", "response", name) != PC_OK ||
+        pc_store_write_text(st, "/table/config", pc_cfg_text(cfg)) != PC_OK ||
+        pc_store_attr_str(st, "/", "pc_main_table", "/table/conductivity_t0") != PC_OK ||
+        pc_store_write_runinfo(st, "/table", wall, 0, "complete") != PC_OK) {
+      rc = pc_cli_fail(env, "writing the store");
+      pc_store_close(&st);
+      goto out;
+    }
+    if (pc_store_commit(&st) != PC_OK) rc = pc_cli_fail(env, "committing the store");
+  }
+out:
+  pc_free(ctx, cond, (nv ? nv : 1) * sizeof(double));
+  pc_free(ctx, perm, (nv ? nv : 1) * sizeof(double));
+  sur_model_destroy(&sm);
+  pc_free(ctx, s, sizeof *s);
+  pc_cfg_destroy(&cfg);
+  return rc;
+}
+
+static const pc_cli_opt table_cli_opts[] = {
+    {0, "surrogate", PC_OPT_STRING, offsetof(table_opts, surrogate), "SURR.h5",
+     "pack response from a fitted surrogate (group /surrogate); default: the analytic no-DEM estimate"},
+    {0, "csv", PC_OPT_STRING, offsetof(table_opts, csv), "FILE|-", "also write the tables as CSV"},
+    {0, "markdown", PC_OPT_STRING, offsetof(table_opts, markdown), "FILE|-", "also write the tables as Markdown"},
+};
+
+const pc_cli_command pc_cmd_table = {
+    .name = "table",
+    .summary = "conductivity tables (md ft against psi, darcy companion) for the candidates of a config",
+    .usage = "CONFIG [--surrogate SURR.h5] [-o TABLE.h5] [--csv FILE] [--markdown FILE] [--set KEY=VALUE]...",
+    .description = "Runs the coupling model at constant closure stress and temperature (API RP 19D\n"
+                   "style: table.stresses, default 2,000-14,000 psi) for table.times (50 h and\n"
+                   "long-term), with the time-dependent pack mechanisms of the config (the\n"
+                   "poroelastic and thermal stress paths are off: the stress is imposed), and prints\n"
+                   "conductivity (md ft) and permeability (darcy) with stress in psi and MPa.",
+    .opts = table_cli_opts,
+    .nopts = (int)(sizeof table_cli_opts / sizeof table_cli_opts[0]),
+    .opts_size = sizeof(table_opts),
+    .min_pos = 1,
+    .max_pos = 1,
+    .run = run_table,
+};

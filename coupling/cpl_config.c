@@ -1,0 +1,343 @@
+/* cpl_config.c - the `kind: rank` and `kind: table` config schema of the
+ * coupling study (configs/forge.yaml): site, rock, fracture, mechanisms,
+ * numerics, ranking and table options as a flat pc_key table; the schedule
+ * and the candidates (lists of maps) through the node accessors. */
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cpl_rank.h"
+
+#define O(f) offsetof(cpl_study, f)
+#define M(f) offsetof(cpl_study, model.f)
+#define A(f) offsetof(cpl_study, analytic.f)
+
+typedef struct {
+  cpl_study s;
+  double ps_time; /* dissolution e-folding time at the reference state, s */
+  long ntraj;
+  int method;     /* index into methods[] */
+} study_cfg;
+#define SO(f) offsetof(study_cfg, s) + O(f)
+#define SM(f) offsetof(study_cfg, s) + M(f)
+#define SA(f) offsetof(study_cfg, s) + A(f)
+
+static const pc_key study_keys[] = {
+    {"life", PC_KEY_QUANTITY, "s", 1, 3.2e10, "20 yr", SM(life), NULL, "operating life integrated (1 s - 1000 yr)"},
+    {"site.shmin", PC_KEY_QUANTITY, "Pa", 0, 1e9, "42.5 MPa", SM(shmin0), NULL,
+     "minimum horizontal stress at rest (FORGE.md: 39-46 MPa at 2,609 m TVD)"},
+    {"site.pore_pressure", PC_KEY_QUANTITY, "Pa", 0, 1e9, "24 MPa", SM(p0), NULL,
+     "initial pore pressure (FORGE.md: 22-26 MPa, FALCON/GEOS models)"},
+    {"site.temperature", PC_KEY_QUANTITY, "K", 200, 1000, "225 degC", SM(T_res), NULL,
+     "reservoir temperature (FORGE.md: 219-230 degC)"},
+    {"rock.youngs_modulus", PC_KEY_QUANTITY, "Pa", 1e6, 1e12, "58.5 GPa", SM(rock_E), NULL,
+     "granodiorite Young's modulus (FORGE.md: 55-62 GPa)"},
+    {"rock.poisson_ratio", PC_KEY_REAL, NULL, -0.99, 0.499, "0.28", SM(rock_nu), NULL,
+     "granodiorite Poisson ratio (FORGE.md: 0.26-0.30)"},
+    {"rock.biot", PC_KEY_REAL, NULL, 0, 1, "0.47", SM(biot), NULL, "Biot coefficient (FORGE.md)"},
+    {"rock.thermal_expansion", PC_KEY_QUANTITY, "1/K", 0, 1e-3, "1.5e-6 1/K", SM(alpha_T), NULL,
+     "linear thermal expansion (FORGE.md: 1-2e-6 in the models, 6-9e-6 lab granite)"},
+    {"fracture.concentration", PC_KEY_QUANTITY, "kg/m^2", 1e-3, 100, "1 lb/ft^2", SM(concentration), NULL,
+     "proppant areal concentration (API tests use 2 lb/ft^2)"},
+    {"fracture.viscosity", PC_KEY_QUANTITY, "Pa*s", 1e-6, 1, "0.14 mPa*s", SM(mu), NULL,
+     "fluid viscosity for the impedance (water near 190 degC)"},
+    {"fracture.flow_length", PC_KEY_QUANTITY, "m", 1e-3, 1e5, "90 m", SM(flow_length), NULL,
+     "injector-producer distance along the fracture (FORGE.md: ~90 m)"},
+    {"fracture.flow_height", PC_KEY_QUANTITY, "m", 1e-3, 1e5, "100 m", SM(flow_height), NULL,
+     "propped extent normal to the flow (assumed)"},
+    {"fracture.rate", PC_KEY_QUANTITY, "m^3/s", 0, 10, "26.5 L/s", SM(rate), NULL,
+     "circulation rate (FORGE.md: 420 gpm)"},
+    {"fracture.threshold", PC_KEY_QUANTITY, "m^3", 0, 1, "100 md*ft", SM(threshold), NULL,
+     "conductivity threshold for the time-to-threshold root (0: none)"},
+    {"mechanisms.poroelastic.on", PC_KEY_BOOL, NULL, 0, 1, "true", SM(on[CPL_MECH_PORO]), NULL,
+     "poroelastic stress path dShmin = A dp"},
+    {"mechanisms.poroelastic.tau", PC_KEY_QUANTITY, "s", 1e-3, 1e12, "10 d", SM(tau_p), NULL,
+     "relaxation time of the near-fracture pore pressure (assumed)"},
+    {"mechanisms.thermal.on", PC_KEY_BOOL, NULL, 0, 1, "true", SM(on[CPL_MECH_THERMAL]), NULL,
+     "thermal destressing of the cooled faces"},
+    {"mechanisms.thermal.tau", PC_KEY_QUANTITY, "s", 1e-3, 1e12, "30 d", SM(tau_T), NULL,
+     "relaxation time of the face temperature (assumed)"},
+    {"mechanisms.thermal.factor", PC_KEY_REAL, NULL, 0, 1, "0.5", SM(thermal_factor), NULL,
+     "geometry factor of the thermal stress (FORGE.md: in [0, 1])"},
+    {"mechanisms.creep.on", PC_KEY_BOOL, NULL, 0, 1, "true", SM(on[CPL_MECH_CREEP]), NULL,
+     "pack strain relaxing to equilibrium plus log-time creep"},
+    {"mechanisms.creep.tau_r", PC_KEY_QUANTITY, "s", 1e-3, 1e12, "10 min", SM(creep_tau_r), NULL,
+     "relaxation time toward the response's equilibrium strain (assumed)"},
+    {"mechanisms.creep.tau_c", PC_KEY_QUANTITY, "s", 1e-3, 1e12, "1 h", SM(creep_tau_c), NULL,
+     "onset time of log-time creep (assumed)"},
+    {"mechanisms.creep.c", PC_KEY_REAL, NULL, 0, 1, "0.03", SM(creep_c), NULL,
+     "creep strain per log-cycle / equilibrium strain (C_alpha/C_c of granular soils, Mesri)"},
+    {"mechanisms.creep.recover", PC_KEY_REAL, NULL, 0, 1, "0.3", SM(creep_recover), NULL,
+     "recoverable fraction of strain on unloading (assumed)"},
+    {"mechanisms.corrosion.on", PC_KEY_BOOL, NULL, 0, 1, "true", SM(on[CPL_MECH_CORROSION]), NULL,
+     "stress corrosion (static fatigue) of the grains"},
+    {"mechanisms.corrosion.t_ref", PC_KEY_QUANTITY, "s", 1e-6, 1e12, "60 s", SM(sc_t_ref), NULL,
+     "lifetime when grain stress = strength at T_ref (duration of a strength test)"},
+    {"mechanisms.corrosion.T_ref", PC_KEY_QUANTITY, "K", 1, 1000, "20 degC", SM(sc_T_ref), NULL,
+     "temperature of the strength tests"},
+    {"mechanisms.corrosion.beta", PC_KEY_REAL, NULL, 1e-3, 100, "1", SM(sc_beta), NULL,
+     "grain stress F/d^2 / pack stress (simple cubic contact; force chains 2-3x)"},
+    {"mechanisms.corrosion.floor", PC_KEY_REAL, NULL, 1e-3, 1, "0.4", SM(sc_floor), NULL,
+     "lowest strength fraction (fragments are stronger: Weibull size effect; assumed)"},
+    {"mechanisms.corrosion.rate_cap", PC_KEY_REAL, NULL, 1, 1e300, "1e12", SM(sc_rate_cap), NULL,
+     "largest acceleration of the lifetime law (grains failing within t_ref/cap fail at once)"},
+    {"mechanisms.embedment.on", PC_KEY_BOOL, NULL, 0, 1, "true", SM(on[CPL_MECH_EMBED]), NULL,
+     "embedment of the grains into both faces"},
+    {"mechanisms.embedment.tau", PC_KEY_QUANTITY, "s", 1e-3, 1e12, "2 d", SM(emb_tau), NULL,
+     "time of the time-dependent embedment (assumed)"},
+    {"mechanisms.embedment.factor", PC_KEY_REAL, NULL, 0, 1e4, "2", SM(emb_factor), NULL,
+     "long-term embedment / elastic Hertz value (assumed; > 1 for softened faces)"},
+    {"mechanisms.dissolution.on", PC_KEY_BOOL, NULL, 0, 1, "true", SM(on[CPL_MECH_DISSOLVE]), NULL,
+     "pressure solution at the grain contacts"},
+    {"mechanisms.dissolution.time", PC_KEY_QUANTITY, "s", 1, 1e14, "14 d", offsetof(study_cfg, ps_time), NULL,
+     "e-folding time of the compaction at the reference state (FORGE.md: hours to weeks above 150-200 degC)"},
+    {"mechanisms.dissolution.activation_energy", PC_KEY_QUANTITY, "J/mol", 0, 1e6, "75 kJ/mol", SM(ps_Ea), NULL,
+     "activation energy (quartz dissolution, ~70-90 kJ/mol)"},
+    {"mechanisms.dissolution.T_ref", PC_KEY_QUANTITY, "K", 1, 1000, "200 degC", SM(ps_T_ref), NULL,
+     "reference temperature"},
+    {"mechanisms.dissolution.sigma_ref", PC_KEY_QUANTITY, "Pa", 1, 1e10, "25 MPa", SM(ps_sigma_ref), NULL,
+     "reference stress (rate ~ stress)"},
+    {"mechanisms.dissolution.d_ref", PC_KEY_QUANTITY, "m", 1e-7, 1, "0.5 mm", SM(ps_d_ref), NULL,
+     "reference grain size (rate ~ d^-3, diffusion-controlled)"},
+    {"mechanisms.dissolution.max", PC_KEY_REAL, NULL, 1e-6, 0.9, "0.1", SM(ps_max), NULL,
+     "largest compaction strain by pressure solution (assumed)"},
+    {"numerics.rtol", PC_KEY_REAL, NULL, 1e-13, 0.1, "1e-6", SM(rtol), NULL,
+     "CVODE relative tolerance (docs/performance.md)"},
+    {"numerics.method", PC_KEY_ENUM, NULL, 0, 0, "cvode-bdf", offsetof(study_cfg, method),
+     "cvode-bdf|cvode-adams", "integrator (the GSL methods are in the bench only)"},
+    {"numerics.trajectory_points", PC_KEY_INT, NULL, 0, 10000, "120", offsetof(study_cfg, ntraj), NULL,
+     "log-spaced samples of each candidate's trajectory written to the store"},
+    {"rank.metric", PC_KEY_ENUM, NULL, 0, 0, "mean", SO(rank.metric), "mean|end|threshold|1d|30d|1y|5y|20y",
+     "what the ranking sorts on"},
+    {"rank.bounds", PC_KEY_BOOL, NULL, 0, 1, "true", SO(rank.bounds), NULL,
+     "also run every candidate at -1/+1 sigma of the response (3x cost)"},
+    {"table.stresses", PC_KEY_QUANTITY_LIST, "Pa", 0, 1e9,
+     "[2000 psi, 4000 psi, 6000 psi, 8000 psi, 10000 psi, 12000 psi, 14000 psi]", SO(table.stresses), NULL,
+     "closure stresses of the conductivity table (API RP 19D steps)"},
+    {"table.times", PC_KEY_QUANTITY_LIST, "s", 1, 3.2e10, "[50 h, 1 yr]", SO(table.times), NULL,
+     "times at constant stress (50 h per API step; long-term)"},
+    {"table.temperature", PC_KEY_QUANTITY, "K", 200, 1000, "225 degC", SO(table.temperature), NULL,
+     "temperature of the table (API reference tables: 250 degF)"},
+    {"table.concentration", PC_KEY_QUANTITY, "kg/m^2", 1e-3, 100, "2 lb/ft^2", SO(table.concentration), NULL,
+     "areal concentration of the table (API: 2 lb/ft^2)"},
+    {"response.beta", PC_KEY_REAL, NULL, 1e-3, 100, "0.5", SA(beta), NULL,
+     "analytic response: grain / pack stress in the Weibull crushed fraction"},
+    {"response.de_crush", PC_KEY_REAL, NULL, 0, 2, "0.3", SA(de_crush), NULL,
+     "analytic response: void-ratio loss of a fully crushed pack"},
+    {"response.fines_g", PC_KEY_REAL, NULL, 0, 100, "4", SA(fines_g), NULL,
+     "analytic response: specific-surface gain of a fully crushed pack"},
+    {"response.hertz_c", PC_KEY_REAL, NULL, 0, 1000, "26", SA(hertz_c), NULL,
+     "analytic response: coefficient of (s'/E*)^(2/3) (fitted to the CARBOHSP table)"},
+    {"response.k_error", PC_KEY_REAL, NULL, 0, 0.99, "0.3", SA(k_rel_err), NULL,
+     "analytic response: stated 1-sigma relative error of K"},
+    {"response.strain_error", PC_KEY_REAL, NULL, 0, 1, "0.2", SA(strain_rel_err), NULL,
+     "analytic response: stated 1-sigma relative error of the strain"},
+};
+static const pc_schema study_schema = {"rank", study_keys, sizeof study_keys / sizeof study_keys[0]};
+
+/* The integrator names of numerics.method, in the enum's order. */
+static const char *const methods[] = {"cvode-bdf", "cvode-adams"};
+
+typedef struct {
+  char type[PC_STR_MAX], mesh[PC_STR_MAX], name[PC_STR_MAX];
+  cpl_proppant pp;
+} cand_cfg;
+#define CO(f) offsetof(cand_cfg, f)
+#define CP(f) offsetof(cand_cfg, pp.f)
+
+static void fmt_def(char *buf, size_t n, double v, const char *unit)
+{
+  if (unit)
+    snprintf(buf, n, "%.17g %s", v, unit);
+  else
+    snprintf(buf, n, "%.17g", v);
+}
+
+/* One candidate map: type and mesh pick the defaults, any other key overrides. */
+static void resolve_candidate(pc_cfg *cfg, const pc_node *item, const char *label, cpl_study *s)
+{
+  pc_ctx *ctx = pc_cfg_ctx(cfg);
+  const pc_node *tn = pc_cfg_get(cfg, item, "type"), *mn = pc_cfg_get(cfg, item, "mesh");
+  const char *type = tn ? pc_node_scalar(tn) : NULL, *mesh = mn ? pc_node_scalar(mn) : NULL;
+  char key[128];
+  if (!type || !mesh) {
+    snprintf(key, sizeof key, "%s", label);
+    pc_cfg_error(cfg, item, key, "a candidate needs 'type' and 'mesh' (allowed types: white_sand, "
+                                 "resin_coated_sand, lwc, intermediate_ceramic, bauxite; meshes: 20/40, 30/50, "
+                                 "40/70, 100)");
+    return;
+  }
+  cand_cfg c;
+  memset(&c, 0, sizeof c);
+  if (cpl_candidate_default(ctx, type, mesh, &c.pp) != PC_OK) {
+    snprintf(key, sizeof key, "%s.%s", label, strstr(ctx->msg, "mesh") ? "mesh" : "type");
+    pc_cfg_error(cfg, strstr(ctx->msg, "mesh") ? mn : tn, key, "%s", ctx->msg);
+    pc_ctx_clear(ctx);
+    return;
+  }
+  enum { NK = 15 };
+  char defs[NK][96];
+  const cpl_proppant *d = &c.pp;
+  snprintf(defs[0], sizeof defs[0], "%s", type);
+  snprintf(defs[1], sizeof defs[1], "%s", mesh);
+  snprintf(defs[2], sizeof defs[2], "%s", d->name);
+  fmt_def(defs[3], sizeof defs[3], d->diameter, "m");
+  fmt_def(defs[4], sizeof defs[4], d->sigma0, "Pa");
+  fmt_def(defs[5], sizeof defs[5], d->d_ref, "m");
+  fmt_def(defs[6], sizeof defs[6], d->weibull_m, NULL);
+  fmt_def(defs[7], sizeof defs[7], d->density, "kg/m^3");
+  fmt_def(defs[8], sizeof defs[8], d->e0, NULL);
+  fmt_def(defs[9], sizeof defs[9], d->grain_E, "Pa");
+  fmt_def(defs[10], sizeof defs[10], d->grain_nu, NULL);
+  fmt_def(defs[11], sizeof defs[11], d->sc_n, NULL);
+  fmt_def(defs[12], sizeof defs[12], d->sc_Ea, "J/mol");
+  fmt_def(defs[13], sizeof defs[13], d->ps_factor, NULL);
+  const pc_key keys[NK - 1] = {
+      {"type", PC_KEY_STRING, NULL, 0, 0, defs[0], CO(type), NULL, "proppant type"},
+      {"mesh", PC_KEY_STRING, NULL, 0, 0, defs[1], CO(mesh), NULL, "mesh size"},
+      {"name", PC_KEY_STRING, NULL, 0, 0, defs[2], CO(name), NULL, "label in the tables"},
+      {"diameter", PC_KEY_QUANTITY, "m", 1e-6, 0.05, defs[3], CP(diameter), NULL, "median diameter"},
+      {"sigma0", PC_KEY_QUANTITY, "Pa", 1e3, 1e11, defs[4], CP(sigma0), NULL, "characteristic strength at d_ref"},
+      {"d_ref", PC_KEY_QUANTITY, "m", 1e-6, 0.05, defs[5], CP(d_ref), NULL, "reference size of sigma0"},
+      {"weibull_m", PC_KEY_REAL, NULL, 0.5, 100, defs[6], CP(weibull_m), NULL, "Weibull modulus"},
+      {"density", PC_KEY_QUANTITY, "kg/m^3", 100, 2e4, defs[7], CP(density), NULL, "apparent grain density"},
+      {"e0", PC_KEY_REAL, NULL, 0.06, 2.9, defs[8], CP(e0), NULL, "void ratio of the unloaded pack"},
+      {"youngs_modulus", PC_KEY_QUANTITY, "Pa", 1e6, 1e13, defs[9], CP(grain_E), NULL, "grain Young's modulus"},
+      {"poisson_ratio", PC_KEY_REAL, NULL, -0.99, 0.499, defs[10], CP(grain_nu), NULL, "grain Poisson ratio"},
+      {"corrosion_n", PC_KEY_REAL, NULL, 2.01, 500, defs[11], CP(sc_n), NULL, "stress-corrosion exponent"},
+      {"corrosion_Ea", PC_KEY_QUANTITY, "J/mol", 0, 1e6, defs[12], CP(sc_Ea), NULL, "stress-corrosion activation energy"},
+      {"dissolution_factor", PC_KEY_REAL, NULL, 0, 1e3, defs[13], CP(ps_factor), NULL,
+       "pressure-solution rate relative to quartz"},
+  };
+  pc_schema sch = {"candidate", keys, NK - 1};
+  if (pc_cfg_resolve_node(cfg, &sch, item, label, &c) != PC_OK) return;
+  if (s->ncand >= CPL_MAX_CAND) {
+    pc_cfg_error(cfg, item, label, "too many candidates (allowed: at most %d)", CPL_MAX_CAND);
+    return;
+  }
+  snprintf(c.pp.name, sizeof c.pp.name, "%.63s", c.name);
+  s->cand[s->ncand++] = c.pp;
+}
+
+static void resolve_candidates(pc_cfg *cfg, cpl_study *s)
+{
+  pc_ctx *ctx = pc_cfg_ctx(cfg);
+  s->ncand = 0;
+  const pc_node *list = pc_cfg_get(cfg, NULL, "candidates.list");
+  if (list) {
+    if (pc_node_kind(list) != PC_NODE_SEQ) {
+      pc_cfg_error(cfg, list, "candidates.list", "expected a list of candidate maps");
+      return;
+    }
+    for (int i = 0; i < pc_node_len(list); i++) {
+      char label[64];
+      snprintf(label, sizeof label, "candidates.list[%d]", i);
+      resolve_candidate(cfg, pc_node_item(list, i), label, s);
+    }
+    return;
+  }
+  const pc_node *types = pc_cfg_get(cfg, NULL, "candidates.types");
+  const pc_node *meshes = pc_cfg_get(cfg, NULL, "candidates.meshes");
+  int nt = types ? pc_node_len(types) : cpl_candidate_ntypes();
+  int nm = meshes ? pc_node_len(meshes) : cpl_candidate_nmeshes();
+  if ((types && pc_node_kind(types) != PC_NODE_SEQ) || (meshes && pc_node_kind(meshes) != PC_NODE_SEQ)) {
+    pc_cfg_error(cfg, types && pc_node_kind(types) != PC_NODE_SEQ ? types : meshes,
+                 types && pc_node_kind(types) != PC_NODE_SEQ ? "candidates.types" : "candidates.meshes",
+                 "expected a list");
+    return;
+  }
+  for (int i = 0; i < nt; i++)
+    for (int j = 0; j < nm; j++) {
+      const pc_node *tn = types ? pc_node_item(types, i) : NULL, *mn = meshes ? pc_node_item(meshes, j) : NULL;
+      const char *t = tn ? pc_node_scalar(tn) : cpl_candidate_type(i);
+      const char *m = mn ? pc_node_scalar(mn) : cpl_candidate_mesh(j);
+      if (!t || !m) {
+        pc_cfg_error(cfg, !t ? tn : mn, !t ? "candidates.types" : "candidates.meshes", "expected a name");
+        continue;
+      }
+      if (s->ncand >= CPL_MAX_CAND) {
+        pc_cfg_error(cfg, types, "candidates", "too many candidates (allowed: at most %d)", CPL_MAX_CAND);
+        return;
+      }
+      if (cpl_candidate_default(ctx, t, m, &s->cand[s->ncand]) != PC_OK) {
+        int bad_mesh = strstr(ctx->msg, "mesh") != NULL;
+        char key[64];
+        snprintf(key, sizeof key, "candidates.%s[%d]", bad_mesh ? "meshes" : "types", bad_mesh ? j : i);
+        pc_cfg_error(cfg, bad_mesh ? mn : tn, key, "%s", ctx->msg);
+        pc_ctx_clear(ctx);
+        if (bad_mesh) continue;
+        break;
+      }
+      s->ncand++;
+    }
+}
+
+static void resolve_schedule(pc_cfg *cfg, cpl_study *s)
+{
+  const pc_node *sch = pc_cfg_get(cfg, NULL, "schedule");
+  if (!sch) return; /* the defaults of cpl_model_defaults */
+  if (pc_node_kind(sch) != PC_NODE_SEQ || pc_node_len(sch) < 1 || pc_node_len(sch) > CPL_MAX_PHASES) {
+    pc_cfg_error(cfg, sch, "schedule", "expected a list of 1 to %d phases", CPL_MAX_PHASES);
+    return;
+  }
+  typedef struct {
+    char name[PC_STR_MAX];
+    double duration, pressure, temperature;
+  } phase_cfg;
+  static const pc_key keys[] = {
+      {"name", PC_KEY_STRING, NULL, 0, 0, "phase", offsetof(phase_cfg, name), NULL, "label"},
+      {"duration", PC_KEY_QUANTITY, "s", 1e-6, 3.2e10, NULL, offsetof(phase_cfg, duration), NULL,
+       "duration of the phase (the last one is extended to the life)"},
+      {"pressure", PC_KEY_QUANTITY, "Pa", 0, 1e9, NULL, offsetof(phase_cfg, pressure), NULL,
+       "fluid pressure in the fracture at the modelled point"},
+      {"temperature", PC_KEY_QUANTITY, "K", 200, 1000, NULL, offsetof(phase_cfg, temperature), NULL,
+       "fluid temperature at the faces"},
+  };
+  static const pc_schema ps = {"phase", keys, sizeof keys / sizeof keys[0]};
+  s->model.nphases = 0;
+  for (int i = 0; i < pc_node_len(sch); i++) {
+    phase_cfg ph;
+    memset(&ph, 0, sizeof ph);
+    char label[32];
+    snprintf(label, sizeof label, "schedule[%d]", i);
+    if (pc_cfg_resolve_node(cfg, &ps, pc_node_item(sch, i), label, &ph) != PC_OK) continue;
+    cpl_phase *q = &s->model.phases[s->model.nphases++];
+    snprintf(q->name, sizeof q->name, "%.63s", ph.name);
+    q->duration = ph.duration;
+    q->p_fluid = ph.pressure;
+    q->T_fluid = ph.temperature;
+  }
+}
+
+pc_status cpl_study_resolve(pc_cfg *cfg, cpl_study *s)
+{
+  study_cfg c;
+  memset(&c, 0, sizeof c);
+  cpl_model_defaults(&c.s.model);
+  cpl_analytic_defaults(&c.s.analytic);
+  int nd = pc_cfg_ndiag(cfg);
+  pc_cfg_resolve(cfg, &study_schema, "", &c);
+  *s = c.s;
+  snprintf(s->method, sizeof s->method, "%s", methods[c.method >= 0 && c.method < 2 ? c.method : 0]);
+  s->model.method = s->method;
+  s->model.ps_rate = s->model.ps_max / c.ps_time;
+  s->model.ntraj = (int)c.ntraj;
+  resolve_schedule(cfg, s);
+  resolve_candidates(cfg, s);
+  if (s->ncand == 0 && pc_cfg_ndiag(cfg) == nd)
+    pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "candidates"), "candidates", "no candidates");
+  /* The last phase is extended to the life and phases past it are cut
+   * (cpl_model_create); the model validates the rest with named messages. */
+  if (pc_cfg_check_unknown(cfg) != PC_OK || pc_cfg_ndiag(cfg) > nd) return PC_ERR_CONFIG;
+  return PC_OK;
+}
+
+pc_status cpl_study_cfg_check(pc_cfg *cfg)
+{
+  cpl_study *p = pc_malloc(pc_cfg_ctx(cfg), sizeof *p); /* large: 64 candidates */
+  if (!p) return PC_ERR_NOMEM;
+  pc_status st = cpl_study_resolve(cfg, p);
+  pc_free(pc_cfg_ctx(cfg), p, sizeof *p);
+  return st;
+}

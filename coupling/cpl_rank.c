@@ -1,0 +1,569 @@
+/* cpl_rank.c - FORGE candidate proppants, the surrogate pack response,
+ * ranking with error bounds, conductivity tables, and their text / CSV /
+ * Markdown / HDF5 writers (cpl_rank.h). */
+#include "cpl_rank.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MPA 1e6
+#define DAY 86400.0
+#define YEAR (365.25 * DAY)
+#define MDFT 3.008142e-16      /* m^3 per md ft (9.869233e-16 m^2 x 0.3048 m) */
+#define DARCY 9.869233e-13     /* m^2 */
+#define PSI 6894.757293168     /* Pa */
+
+/* ---- candidate defaults ---- */
+
+static const char *const meshes[4] = {"20/40", "30/50", "40/70", "100"};
+
+typedef struct {
+  const char *type, *label;
+  double density;     /* kg/m^3 */
+  double sigma0;      /* Pa at d_ref = 0.5 mm */
+  double m;           /* Weibull modulus */
+  double E, nu;       /* grain elasticity */
+  double sc_n, sc_Ea; /* stress corrosion */
+  double ps;          /* pressure-solution rate / quartz */
+  double d50[4];      /* m: 20/40, 30/50, 40/70, 100 mesh */
+} ptype;
+
+/* Sources (FORGE.md unless noted):
+ *  densities: apparent SG column; sigma0: sand 20-50 MPa at 0.5 mm (40 used), ceramics 2-4x
+ *  sand (LWC 2x, intermediate 3x, bauxite 4x = 160 MPa ~ the reference ceramic's 170 MPa at
+ *  0.6 mm); m: sand 3-4, sintered ceramics 5-10; resin-coated sand +25 % strength, m 4
+ *  (assumed: the coating spreads contact load); d50: measured sand medians 0.51/0.39/0.31/0.18 mm,
+ *  measured ceramic medians 0.73/0.52/0.33 mm (100-mesh ceramic: 0.15 mm mesh-bound value, no
+ *  measured median); stress-corrosion n: glasses ~11 to polycrystalline ceramics > 100 (quartz
+ *  30, LWC 40, intermediate 50, bauxite 60 assumed within that range), Ea tens of kJ/mol (50);
+ *  grain E (assumed typical): quartz 80, resin-coated 80 (quartz core), LWC 100, intermediate 150, bauxite
+ *  250 GPa; pressure solution relative to quartz: coating 0.5, ceramics 0.05 (assumed). */
+static const ptype ptypes[] = {
+    {"white_sand", "white sand", 2650, 40e6, 3.5, 80e9, 0.2, 30, 50e3, 1.0, {0.51e-3, 0.39e-3, 0.31e-3, 0.18e-3}},
+    {"resin_coated_sand", "resin-coated sand", 2550, 50e6, 4.0, 80e9, 0.2, 30, 50e3, 0.5,
+     {0.51e-3, 0.39e-3, 0.31e-3, 0.18e-3}},
+    {"lwc", "LWC", 2710, 80e6, 5.0, 100e9, 0.2, 40, 50e3, 0.05, {0.73e-3, 0.52e-3, 0.33e-3, 0.15e-3}},
+    {"intermediate_ceramic", "intermediate ceramic", 3250, 120e6, 6.5, 150e9, 0.2, 50, 50e3, 0.05,
+     {0.73e-3, 0.52e-3, 0.33e-3, 0.15e-3}},
+    {"bauxite", "bauxite", 3600, 160e6, 8.0, 250e9, 0.2, 60, 50e3, 0.05, {0.73e-3, 0.52e-3, 0.33e-3, 0.15e-3}},
+};
+#define NTYPES ((int)(sizeof ptypes / sizeof ptypes[0]))
+
+int cpl_candidate_ntypes(void) { return NTYPES; }
+const char *cpl_candidate_type(int i) { return i >= 0 && i < NTYPES ? ptypes[i].type : NULL; }
+int cpl_candidate_nmeshes(void) { return 4; }
+const char *cpl_candidate_mesh(int i) { return i >= 0 && i < 4 ? meshes[i] : NULL; }
+
+const char *cpl_candidate_sources(void)
+{
+  return "FORGE.md: apparent SG; sigma0 sand 40 MPa at 0.5 mm (20-50), ceramics 2x/3x/4x sand; m sand 3.5, "
+         "ceramics 5-8; measured d50 (sand 0.51/0.39/0.31/0.18 mm, ceramic 0.73/0.52/0.33 mm, 100-mesh "
+         "ceramic 0.15 mm mesh bound); stress-corrosion n 30-60 and Ea 50 kJ/mol within FORGE.md's ranges "
+         "(assumed); grain E, resin-coated +25 % strength, pressure-solution factors: assumed";
+}
+
+pc_status cpl_candidate_default(pc_ctx *ctx, const char *type, const char *mesh, cpl_proppant *pp)
+{
+  int it = -1, im = -1;
+  for (int i = 0; i < NTYPES; i++)
+    if (strcmp(ptypes[i].type, type) == 0) it = i;
+  for (int i = 0; i < 4; i++)
+    if (strcmp(meshes[i], mesh) == 0) im = i;
+  if (it < 0)
+    return pc_raise(ctx, PC_ERR_NOT_FOUND,
+                    "unknown proppant type '%s' (allowed: white_sand, resin_coated_sand, lwc, intermediate_ceramic, "
+                    "bauxite)",
+                    type);
+  if (im < 0) return pc_raise(ctx, PC_ERR_NOT_FOUND, "unknown mesh '%s' (allowed: 20/40, 30/50, 40/70, 100)", mesh);
+  const ptype *t = &ptypes[it];
+  memset(pp, 0, sizeof *pp);
+  snprintf(pp->name, sizeof pp->name, "%s %s", t->label, mesh);
+  snprintf(pp->type, sizeof pp->type, "%s", t->type);
+  snprintf(pp->mesh, sizeof pp->mesh, "%s", mesh);
+  pp->diameter = t->d50[im];
+  pp->sigma0 = t->sigma0;
+  pp->d_ref = 0.5e-3;
+  pp->weibull_m = t->m;
+  pp->density = t->density;
+  pp->e0 = 0.8; /* calibrated with the analytic response (cpl_model.c) */
+  pp->grain_E = t->E;
+  pp->grain_nu = t->nu;
+  pp->sc_n = t->sc_n;
+  pp->sc_Ea = t->sc_Ea;
+  pp->ps_factor = t->ps;
+  return PC_OK;
+}
+
+/* ---- surrogate response ---- */
+
+int cpl_response_surrogate(void *ud, const cpl_proppant *pp, double stress, double sigma0, cpl_pack_state *out)
+{
+  const sur_model *m = ud;
+  sur_point pt = {pp->diameter, sigma0, pp->weibull_m};
+  sur_answer a;
+  pc_status s = sur_query(m, &pt, stress, &a);
+  if (s == PC_ERR_OUT_OF_DOMAIN) return 1;
+  if (s != PC_OK) return -1;
+  out->strain = fmax(0.0, a.strain);
+  out->void_ratio = a.void_ratio;
+  out->permeability = a.permeability;
+  out->k_rel_err = a.k_ratio > 0 ? a.k_ratio_err / a.k_ratio : 1.0;
+  out->strain_err = a.strain_err;
+  return isfinite(a.permeability) && isfinite(a.strain) ? 0 : -1;
+}
+
+/* ---- ranking ---- */
+
+const char *const cpl_metric_names[CPL_NMETRIC] = {"mean", "end", "threshold", "1d", "30d", "1y", "5y", "20y"};
+
+static double metric_of(const cpl_result *r, cpl_metric m, double life)
+{
+  switch (m) {
+  case CPL_METRIC_MEAN: return r->cond_mean;
+  case CPL_METRIC_END: return r->cond_end;
+  case CPL_METRIC_THRESHOLD: return isfinite(r->t_threshold) ? r->t_threshold : 10 * life;
+  default: {
+    double v = r->cond[m - CPL_METRIC_1D];
+    return isfinite(v) ? v : r->cond_end;
+  }
+  }
+}
+
+static pc_status run_one(pc_ctx *ctx, const cpl_model_params *p, const cpl_proppant *pp, const cpl_response *resp,
+                         double z, int ntraj, cpl_result *res)
+{
+  cpl_model_params q = *p;
+  q.response_z = z;
+  q.ntraj = ntraj;
+  cpl_model *m = NULL;
+  PC_TRY(cpl_model_create(ctx, &q, pp, resp, &m));
+  pc_status s = cpl_model_run(m, res);
+  cpl_model_destroy(&m);
+  return s;
+}
+
+static int cmp_entries(const cpl_rank_entry *a, const cpl_rank_entry *b)
+{
+  if (a->ok != b->ok) return a->ok ? -1 : 1;
+  if (a->ok && a->metric != b->metric) return a->metric > b->metric ? -1 : 1;
+  return strcmp(a->pp.name, b->pp.name);
+}
+
+void cpl_rank_order(const cpl_rank_entry *e, int n, int *order)
+{
+  for (int i = 0; i < n; i++) order[i] = i;
+  /* insertion sort: n <= 64, deterministic, stable on the comparison */
+  for (int i = 1; i < n; i++) {
+    int v = order[i], j = i - 1;
+    while (j >= 0 && cmp_entries(&e[order[j]], &e[v]) > 0) {
+      order[j + 1] = order[j];
+      j--;
+    }
+    order[j + 1] = v;
+  }
+}
+
+pc_status cpl_rank_run(pc_ctx *ctx, const cpl_model_params *p, const cpl_response *resp, const cpl_rank_opts *o,
+                       cpl_rank_entry *e, int n, int quiet)
+{
+  pc_progress prog;
+  pc_progress_init(&prog, quiet);
+  for (int i = 0; i < n; i++) {
+    cpl_rank_entry *x = &e[i];
+    x->ok = 0;
+    x->msg[0] = '\0';
+    x->rank = x->tie_first = x->tie_last = x->rank_minus = x->rank_plus = 0;
+    memset(&x->res, 0, sizeof x->res);
+    pc_progress_update(&prog, "rank: %d/%d %s", i + 1, n, x->pp.name);
+    if (pc_ctx_interrupted(ctx)) return pc_raise(ctx, PC_ERR_INTERRUPTED, "ranking interrupted at candidate %d", i);
+    pc_status s = run_one(ctx, p, &x->pp, resp, 0, p->ntraj, &x->res);
+    if (s == PC_ERR_NOMEM || s == PC_ERR_INTERRUPTED) return s;
+    if (s != PC_OK) {
+      snprintf(x->msg, sizeof x->msg, "%.500s", ctx->msg);
+      pc_ctx_clear(ctx);
+      continue;
+    }
+    x->ok = 1;
+    x->metric = x->metric_lo = x->metric_hi = metric_of(&x->res, o->metric, p->life);
+    for (int k = 0; k < CPL_NREPORT; k++) x->cond_lo[k] = x->cond_hi[k] = x->res.cond[k];
+    if (o->bounds) {
+      for (int side = 0; side < 2; side++) {
+        cpl_result r;
+        s = run_one(ctx, p, &x->pp, resp, side ? 1.0 : -1.0, 0, &r);
+        if (s == PC_ERR_NOMEM || s == PC_ERR_INTERRUPTED) return s;
+        if (s != PC_OK) {
+          snprintf(x->msg, sizeof x->msg, "bound %s failed: %.480s", side ? "+1 sigma" : "-1 sigma", ctx->msg);
+          pc_ctx_clear(ctx);
+          continue;
+        }
+        double v = metric_of(&r, o->metric, p->life);
+        if (side) {
+          x->metric_hi = fmax(x->metric, v);
+          for (int k = 0; k < CPL_NREPORT; k++) x->cond_hi[k] = r.cond[k];
+        } else {
+          x->metric_lo = fmin(x->metric, v);
+          for (int k = 0; k < CPL_NREPORT; k++) x->cond_lo[k] = r.cond[k];
+        }
+        cpl_result_free(ctx, &r);
+      }
+    }
+  }
+  pc_progress_done(&prog, "rank: %d candidates integrated", n);
+  int order[CPL_MAX_CAND];
+  int nn = n < CPL_MAX_CAND ? n : CPL_MAX_CAND;
+  cpl_rank_order(e, nn, order);
+  int nok = 0;
+  for (int k = 0; k < nn && e[order[k]].ok; k++) e[order[k]].rank = ++nok;
+  for (int k = 0; k < nok; k++) {
+    cpl_rank_entry *x = &e[order[k]];
+    x->tie_first = x->tie_last = x->rank;
+    x->rank_minus = x->rank_plus = 1;
+    for (int j = 0; j < nok; j++) {
+      const cpl_rank_entry *y = &e[order[j]];
+      if (j == k) continue;
+      if (y->metric_lo <= x->metric_hi && x->metric_lo <= y->metric_hi) {
+        if (y->rank < x->tie_first) x->tie_first = y->rank;
+        if (y->rank > x->tie_last) x->tie_last = y->rank;
+      }
+      /* common-mode: every candidate at the same side of its error */
+      if (y->metric_lo > x->metric_lo || (y->metric_lo == x->metric_lo && strcmp(y->pp.name, x->pp.name) < 0))
+        x->rank_minus++;
+      if (y->metric_hi > x->metric_hi || (y->metric_hi == x->metric_hi && strcmp(y->pp.name, x->pp.name) < 0))
+        x->rank_plus++;
+    }
+  }
+  return PC_OK;
+}
+
+void cpl_rank_free(pc_ctx *ctx, cpl_rank_entry *e, int n)
+{
+  for (int i = 0; i < n; i++) cpl_result_free(ctx, &e[i].res);
+}
+
+static const char *const report_labels[CPL_NREPORT] = {"1 d", "30 d", "1 y", "5 y", "20 y"};
+
+static void fmt_time(char *buf, size_t n, double t)
+{
+  if (!isfinite(t))
+    snprintf(buf, n, "never");
+  else if (t < DAY)
+    snprintf(buf, n, "%.3g h", t / 3600);
+  else if (t < YEAR)
+    snprintf(buf, n, "%.3g d", t / DAY);
+  else
+    snprintf(buf, n, "%.3g y", t / YEAR);
+}
+
+static double metric_display(double v, cpl_metric m) { return m == CPL_METRIC_THRESHOLD ? v / YEAR : v / MDFT; }
+
+void cpl_rank_print(FILE *out, cpl_format fmt, const cpl_rank_entry *e, int n, const cpl_model_params *p,
+                    const cpl_rank_opts *o, const char *response_name)
+{
+  int order[CPL_MAX_CAND];
+  if (n > CPL_MAX_CAND) n = CPL_MAX_CAND;
+  cpl_rank_order(e, n, order);
+  const char *munit = o->metric == CPL_METRIC_THRESHOLD ? "y" : "md ft";
+  const char *sep = fmt == CPL_FMT_CSV ? "," : fmt == CPL_FMT_MARKDOWN ? " | " : "  ";
+  if (fmt != CPL_FMT_CSV) {
+    fprintf(out, "%sRanking by %s conductivity%s over a %.4g y life; pack response: %s\n",
+            fmt == CPL_FMT_MARKDOWN ? "" : "# ", cpl_metric_names[o->metric],
+            o->metric == CPL_METRIC_MEAN ? " (life average)" : "", p->life / YEAR, response_name);
+    fprintf(out, "%sconductivity in md ft; threshold %.4g md ft; impedance mu L/(C h) with L = %g m, h = %g m, "
+                 "mu = %g Pa s; dp at %.4g L/s%s\n",
+            fmt == CPL_FMT_MARKDOWN ? "" : "# ", p->threshold / MDFT, p->flow_length, p->flow_height, p->mu,
+            p->rate * 1e3, o->bounds ? ";\n# [lo, hi] = metric at -1/+1 sigma of the pack response; ties = ranks whose intervals overlap "
+                        "(errors independent); rk-/+ = rank when all candidates sit at -1/+1 sigma (common-mode error)"
+                      : "");
+    if (fmt == CPL_FMT_MARKDOWN) fputc('\n', out);
+  }
+  if (fmt == CPL_FMT_CSV) {
+    fputs("rank,candidate,d50_mm,sigma0_MPa", out);
+    for (int k = 0; k < CPL_NREPORT; k++) fprintf(out, ",C_%s_mdft", report_labels[k]);
+    fprintf(out, ",C_mean_mdft,metric_%s,metric_lo,metric_hi,t_threshold_y,impedance_MPa_per_L_s,tie_first,tie_last,"
+                 "rank_minus,rank_plus\n",
+            munit[0] == 'y' ? "y" : "mdft");
+  }
+  if (fmt == CPL_FMT_MARKDOWN) fputs("| ", out);
+  if (fmt != CPL_FMT_CSV)
+    fprintf(out, fmt == CPL_FMT_TEXT ? "%-4s%s%-26s%s%6s%s%6s" : "%s%s%s%s%s%s%s", "rank", sep, "candidate", sep,
+            "d50_mm", sep, "s0_MPa");
+  if (fmt != CPL_FMT_CSV) {
+    for (int k = 0; k < CPL_NREPORT; k++) fprintf(out, fmt == CPL_FMT_TEXT ? "%s%8s" : "%s%s", sep, report_labels[k]);
+    fprintf(out, fmt == CPL_FMT_TEXT ? "%s%8s%s%22s%s%9s%s%10s%s%8s%s%7s%s%7s" : "%s%s%s%s%s%s%s%s%s%s%s%s%s%s", sep,
+            "mean", sep, o->bounds ? "metric [lo, hi]" : "metric", sep, "t_thresh", sep, "Z_MPa/L/s", sep, "dp_MPa",
+            sep, "ties", sep, "rk-/+");
+    if (fmt == CPL_FMT_MARKDOWN) {
+      fputs(" |\n|", out);
+      for (int c = 0; c < 4 + CPL_NREPORT + 7; c++) fputs("---|", out);
+    }
+    fputc('\n', out);
+  }
+  for (int k = 0; k < n; k++) {
+    const cpl_rank_entry *x = &e[order[k]];
+    if (fmt == CPL_FMT_MARKDOWN) fputs("| ", out);
+    char rks[16];
+    snprintf(rks, sizeof rks, "%d", x->rank);
+    fprintf(out, fmt == CPL_FMT_TEXT ? "%-4s%s%-26s%s%6.3f%s%6.1f" : "%s%s%s%s%.3f%s%.1f", x->ok ? rks : "-", sep,
+            x->pp.name, sep, x->pp.diameter * 1e3, sep, x->pp.sigma0 / MPA);
+    if (!x->ok) {
+      int nempty = fmt == CPL_FMT_CSV ? CPL_NREPORT + 9 : CPL_NREPORT + 6;
+      for (int c = 0; c < nempty; c++) fprintf(out, "%s%s", sep, fmt == CPL_FMT_TEXT ? "-" : "");
+      fprintf(out, "%s%s%s\n", sep, x->msg, fmt == CPL_FMT_MARKDOWN ? " |" : "");
+      continue;
+    }
+    for (int j = 0; j < CPL_NREPORT; j++) {
+      double v = x->res.cond[j];
+      if (isfinite(v))
+        fprintf(out, fmt == CPL_FMT_TEXT ? "%s%8.4g" : "%s%.5g", sep, v / MDFT);
+      else
+        fprintf(out, fmt == CPL_FMT_TEXT ? "%s%8s" : "%s%s", sep, fmt == CPL_FMT_TEXT ? "-" : "");
+    }
+    char mb[64], tt[32];
+    if (o->bounds)
+      snprintf(mb, sizeof mb, "%.4g [%.4g, %.4g]", metric_display(x->metric, o->metric),
+               metric_display(x->metric_lo, o->metric), metric_display(x->metric_hi, o->metric));
+    else
+      snprintf(mb, sizeof mb, "%.4g", metric_display(x->metric, o->metric));
+    fmt_time(tt, sizeof tt, x->res.t_threshold);
+    double Z = x->res.impedance_end * 1e-6 * 1e-3; /* Pa s/m^3 -> MPa/(L/s) */
+    if (fmt == CPL_FMT_CSV) {
+      /* CSV: numbers without text, bounds in their own columns */
+      fprintf(out, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%d,%d\n", x->res.cond_mean / MDFT,
+              metric_display(x->metric, o->metric), metric_display(x->metric_lo, o->metric),
+              metric_display(x->metric_hi, o->metric), isfinite(x->res.t_threshold) ? x->res.t_threshold / YEAR : -1,
+              Z, x->tie_first, x->tie_last, x->rank_minus, x->rank_plus);
+      continue;
+    }
+    char ties[32], rk[32];
+    if (x->tie_first == x->tie_last)
+      snprintf(ties, sizeof ties, "-");
+    else
+      snprintf(ties, sizeof ties, "%d-%d", x->tie_first, x->tie_last);
+    snprintf(rk, sizeof rk, "%d/%d", x->rank_minus, x->rank_plus);
+    fprintf(out, fmt == CPL_FMT_TEXT ? "%s%8.4g%s%22s%s%9s%s%10.4g%s%8.4g%s%7s%s%7s" : "%s%.4g%s%s%s%s%s%.4g%s%.4g%s%s%s%s",
+            sep, x->res.cond_mean / MDFT, sep, mb, sep, tt, sep, Z, sep, Z * p->rate * 1e3, sep, ties, sep, rk);
+    if (fmt == CPL_FMT_MARKDOWN) fputs(" |", out);
+    fputc('\n', out);
+  }
+}
+
+pc_status cpl_rank_write(pc_store *st, const char *group, const cpl_rank_entry *e, int n, const cpl_model_params *p,
+                         const cpl_rank_opts *o, const char *response_name)
+{
+  pc_ctx *ctx = pc_store_ctx(st);
+  enum { NC = 27 };
+  static const char *const cols[NC] = {
+      "rank", "tie_first", "diameter", "sigma0", "weibull_m", "density", "cond_1d", "cond_30d", "cond_1y", "cond_5y",
+      "cond_20y", "cond_mean", "metric", "metric_lo", "metric_hi", "t_threshold", "impedance_end", "cond0",
+      "min_width", "steps", "rhs_evals", "jac_evals", "err_test_fails", "conv_fails", "tie_last", "rank_minus",
+      "rank_plus"};
+  static const char *const units[NC] = {"-", "-", "m", "Pa", "-", "kg/m^3", "m^3", "m^3", "m^3", "m^3", "m^3",
+                                        "m^3", "m^3 (s for threshold)", "", "", "s", "Pa s/m^3", "m^3", "m", "-",
+                                        "-", "-", "-", "-", "-", "-", "-"};
+  PC_TRY(pc_store_group(st, group));
+  double *t = pc_calloc(ctx, (size_t)n * NC, sizeof(double));
+  if (!t) return PC_ERR_NOMEM;
+  char names[8192] = "";
+  size_t used = 0;
+  for (int i = 0; i < n; i++) {
+    const cpl_rank_entry *x = &e[i];
+    const cpl_result *r = &x->res;
+    double row[NC] = {x->rank, x->tie_first, x->pp.diameter, x->pp.sigma0, x->pp.weibull_m, x->pp.density,
+                      r->cond[0], r->cond[1], r->cond[2], r->cond[3], r->cond[4], r->cond_mean, x->metric,
+                      x->metric_lo, x->metric_hi, r->t_threshold, r->impedance_end, r->cond0, r->min_width,
+                      (double)r->stats.steps, (double)r->stats.rhs_evals, (double)r->stats.jac_evals,
+                      (double)r->stats.err_test_fails, (double)r->stats.conv_fails, x->tie_last, x->rank_minus,
+                      x->rank_plus};
+    if (!x->ok)
+      for (int c = 6; c < NC; c++) row[c] = NAN;
+    memcpy(t + (size_t)i * NC, row, sizeof row);
+    int w = snprintf(names + used, sizeof names - used, "%s%s", i ? "; " : "", x->pp.name);
+    if (w > 0 && (size_t)w < sizeof names - used) used += (size_t)w;
+  }
+  char path[512];
+  snprintf(path, sizeof path, "%s/ranking", group);
+  pc_status s = pc_store_write_table(st, path, NC, cols, units, (size_t)n, t);
+  pc_free(ctx, t, (size_t)n * NC * sizeof(double));
+  PC_TRY(s);
+  PC_TRY(pc_store_attr_str(st, path, "candidates", names));
+  PC_TRY(pc_store_attr_str(st, group, "response", response_name));
+  PC_TRY(pc_store_attr_str(st, group, "metric", cpl_metric_names[o->metric]));
+  PC_TRY(pc_store_attr_long(st, group, "bounds", o->bounds));
+  PC_TRY(pc_store_attr_double(st, group, "life_s", p->life));
+  PC_TRY(pc_store_attr_double(st, group, "threshold_m3", p->threshold));
+  PC_TRY(pc_store_attr_double(st, group, "rtol", p->rtol));
+  PC_TRY(pc_store_attr_str(st, group, "candidate_sources", cpl_candidate_sources()));
+  for (int i = 0; i < n; i++) {
+    const cpl_rank_entry *x = &e[i];
+    snprintf(path, sizeof path, "%s/candidates/c%02d", group, i);
+    PC_TRY(pc_store_group(st, path));
+    PC_TRY(pc_store_attr_str(st, path, "name", x->pp.name));
+    PC_TRY(pc_store_attr_str(st, path, "type", x->pp.type));
+    PC_TRY(pc_store_attr_str(st, path, "mesh", x->pp.mesh));
+    PC_TRY(pc_store_attr_str(st, path, "status", x->ok ? "ok" : x->msg));
+    PC_TRY(pc_store_attr_double(st, path, "diameter_m", x->pp.diameter));
+    PC_TRY(pc_store_attr_double(st, path, "sigma0_Pa", x->pp.sigma0));
+    PC_TRY(pc_store_attr_double(st, path, "weibull_m", x->pp.weibull_m));
+    PC_TRY(pc_store_attr_double(st, path, "sc_n", x->pp.sc_n));
+    PC_TRY(pc_store_attr_double(st, path, "sc_Ea_J_per_mol", x->pp.sc_Ea));
+    if (!x->ok) continue;
+    const cpl_ode_stats *sst = &x->res.stats;
+    PC_TRY(pc_store_attr_long(st, path, "cvode_steps", sst->steps));
+    PC_TRY(pc_store_attr_long(st, path, "cvode_rhs_evals", sst->rhs_evals));
+    PC_TRY(pc_store_attr_long(st, path, "cvode_jac_evals", sst->jac_evals));
+    PC_TRY(pc_store_attr_long(st, path, "cvode_lin_setups", sst->lin_setups));
+    PC_TRY(pc_store_attr_long(st, path, "cvode_err_test_fails", sst->err_test_fails));
+    PC_TRY(pc_store_attr_long(st, path, "cvode_conv_fails", sst->conv_fails));
+    PC_TRY(pc_store_attr_long(st, path, "cvode_root_evals", sst->root_evals));
+    PC_TRY(pc_store_attr_long(st, path, "rhs_out_of_domain", sst->rhs_recoverable));
+    PC_TRY(pc_store_attr_long(st, path, "nstate", x->res.nstate));
+    PC_TRY(pc_store_attr_double(st, path, "wall_s", x->res.wall));
+    PC_TRY(pc_store_attr_double(st, path, "initial_width_m", x->res.w0));
+    if (x->res.ntraj > 0) {
+      char tp[600];
+      snprintf(tp, sizeof tp, "%s/trajectory", path);
+      PC_TRY(pc_store_write_table(st, tp, CPL_TRAJ_NCOL, cpl_traj_cols, cpl_traj_units, x->res.ntraj, x->res.traj));
+    }
+  }
+  return PC_OK;
+}
+
+/* ---- conductivity tables ---- */
+
+pc_status cpl_table_run(pc_ctx *ctx, const cpl_model_params *p, const cpl_response *resp, const cpl_table_opts *t,
+                        const cpl_proppant *c, int n, double *cond, double *perm)
+{
+  int ns = t->stresses.n, nt = t->times.n;
+  pc_status first = PC_OK;
+  char firstmsg[PC_MSG_MAX] = "";
+  for (int it = 0; it < nt; it++)
+    for (int is = 0; is < ns; is++)
+      for (int ic = 0; ic < n; ic++) {
+        size_t k = ((size_t)it * ns + is) * n + ic;
+        cond[k] = perm[k] = NAN;
+        if (pc_ctx_interrupted(ctx)) return pc_raise(ctx, PC_ERR_INTERRUPTED, "table interrupted");
+        /* Lab conditions: constant closure stress and temperature for the whole time. */
+        cpl_model_params q = *p;
+        q.on[CPL_MECH_PORO] = q.on[CPL_MECH_THERMAL] = 0;
+        q.shmin0 = t->stresses.v[is];
+        q.p0 = 0;
+        q.T_res = t->temperature;
+        q.concentration = t->concentration;
+        q.nphases = 1;
+        q.phases[0] = (cpl_phase){"lab", t->times.v[it], 0, t->temperature};
+        q.life = t->times.v[it];
+        q.threshold = 0;
+        q.ntraj = 0;
+        cpl_model *m = NULL;
+        cpl_result r;
+        memset(&r, 0, sizeof r);
+        pc_status s = cpl_model_create(ctx, &q, &c[ic], resp, &m);
+        if (s == PC_OK) s = cpl_model_run(m, &r);
+        cpl_model_destroy(&m);
+        if (s == PC_ERR_NOMEM || s == PC_ERR_INTERRUPTED) return s;
+        if (s != PC_OK) {
+          if (first == PC_OK) {
+            first = s;
+            snprintf(firstmsg, sizeof firstmsg, "%s", ctx->msg);
+          }
+          pc_ctx_clear(ctx);
+        } else {
+          cond[k] = r.cond_end;
+          if (r.ntraj > 0) { /* the last trajectory row is the end state */
+            const double *row = r.traj + (r.ntraj - 1) * CPL_TRAJ_NCOL;
+            perm[k] = row[11];
+          }
+        }
+        cpl_result_free(ctx, &r);
+      }
+  if (first != PC_OK) pc_raise(ctx, first, "%s", firstmsg);
+  return PC_OK;
+}
+
+static void table_block(FILE *out, cpl_format fmt, const cpl_table_opts *t, const cpl_proppant *c, int n,
+                        const double *v, int it, double scale, const char *what, const char *response_name)
+{
+  const char *sep = fmt == CPL_FMT_CSV ? "," : fmt == CPL_FMT_MARKDOWN ? " | " : "  ";
+  double th = t->times.v[it];
+  char tt[32];
+  fmt_time(tt, sizeof tt, th);
+  if (fmt != CPL_FMT_CSV)
+    fprintf(out, "%s%s after %s at %.4g degC, %.3g lb/ft^2 (%s)\n%s", fmt == CPL_FMT_MARKDOWN ? "\n**" : "\n# ",
+            what, tt, t->temperature - 273.15, t->concentration / 4.882428, response_name,
+            fmt == CPL_FMT_MARKDOWN ? "**\n\n| " : "");
+  else
+    fprintf(out, "# %s after %s\n", what, tt);
+  fprintf(out, fmt == CPL_FMT_TEXT ? "%9s%s%7s" : "%s%s%s", "psi", sep, "MPa");
+  for (int ic = 0; ic < n; ic++) fprintf(out, fmt == CPL_FMT_TEXT ? "%s%12.12s" : "%s%s", sep, c[ic].name);
+  if (fmt == CPL_FMT_MARKDOWN) {
+    fputs(" |\n|", out);
+    for (int ic = 0; ic < n + 2; ic++) fputs("---:|", out);
+  }
+  fputc('\n', out);
+  for (int is = 0; is < t->stresses.n; is++) {
+    double s = t->stresses.v[is];
+    if (fmt == CPL_FMT_MARKDOWN) fputs("| ", out);
+    fprintf(out, fmt == CPL_FMT_TEXT ? "%9.0f%s%7.1f" : "%.0f%s%.1f", s / PSI, sep, s / MPA);
+    for (int ic = 0; ic < n; ic++) {
+      double x = v[((size_t)it * t->stresses.n + is) * n + ic];
+      if (isfinite(x))
+        fprintf(out, fmt == CPL_FMT_TEXT ? "%s%12.4g" : "%s%.5g", sep, x / scale);
+      else
+        fprintf(out, fmt == CPL_FMT_TEXT ? "%s%12s" : "%s%s", sep, fmt == CPL_FMT_TEXT ? "-" : "");
+    }
+    if (fmt == CPL_FMT_MARKDOWN) fputs(" |", out);
+    fputc('\n', out);
+  }
+}
+
+void cpl_table_print(FILE *out, cpl_format fmt, const cpl_table_opts *t, const cpl_proppant *c, int n,
+                     const double *cond, const double *perm, const char *response_name)
+{
+  for (int it = 0; it < t->times.n; it++) {
+    table_block(out, fmt, t, c, n, cond, it, MDFT, "Conductivity, md ft,", response_name);
+    table_block(out, fmt, t, c, n, perm, it, DARCY, "Pack permeability, darcy,", response_name);
+  }
+}
+
+pc_status cpl_table_write(pc_store *st, const char *group, const cpl_table_opts *t, const cpl_proppant *c, int n,
+                          const double *cond, const double *perm)
+{
+  pc_ctx *ctx = pc_store_ctx(st);
+  PC_TRY(pc_store_group(st, group));
+  int nc = 2 + n;
+  const char **cols = pc_calloc(ctx, (size_t)nc, sizeof(char *));
+  const char **units = pc_calloc(ctx, (size_t)nc, sizeof(char *));
+  double *tab = pc_calloc(ctx, (size_t)t->stresses.n * nc, sizeof(double));
+  pc_status s = PC_OK;
+  if (!cols || !units || !tab) {
+    s = PC_ERR_NOMEM;
+    goto out;
+  }
+  cols[0] = "closure_stress";
+  units[0] = "Pa";
+  cols[1] = "closure_stress_psi";
+  units[1] = "psi";
+  for (int ic = 0; ic < n; ic++) cols[2 + ic] = c[ic].name;
+  for (int pass = 0; pass < 2 && s == PC_OK; pass++)
+    for (int it = 0; it < t->times.n && s == PC_OK; it++) {
+      const double *v = pass ? perm : cond;
+      for (int ic = 0; ic < n; ic++) units[2 + ic] = pass ? "m^2" : "m^3";
+      for (int is = 0; is < t->stresses.n; is++) {
+        tab[(size_t)is * nc] = t->stresses.v[is];
+        tab[(size_t)is * nc + 1] = t->stresses.v[is] / PSI;
+        for (int ic = 0; ic < n; ic++) tab[(size_t)is * nc + 2 + ic] = v[((size_t)it * t->stresses.n + is) * n + ic];
+      }
+      char path[512];
+      snprintf(path, sizeof path, "%s/%s_t%d", group, pass ? "permeability" : "conductivity", it);
+      s = pc_store_write_table(st, path, nc, cols, units, (size_t)t->stresses.n, tab);
+      if (s == PC_OK) s = pc_store_attr_double(st, path, "time_s", t->times.v[it]);
+      if (s == PC_OK) s = pc_store_attr_double(st, path, "temperature_K", t->temperature);
+      if (s == PC_OK) s = pc_store_attr_double(st, path, "concentration_kg_per_m2", t->concentration);
+    }
+out:
+  pc_free(ctx, cols, (size_t)nc * sizeof(char *));
+  pc_free(ctx, units, (size_t)nc * sizeof(char *));
+  pc_free(ctx, tab, (size_t)t->stresses.n * nc * sizeof(double));
+  return s;
+}

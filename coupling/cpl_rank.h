@@ -1,0 +1,106 @@
+/* cpl_rank.h - candidate proppants for the FORGE study (FORGE.md), the
+ * ranking of candidates by the conductivity they keep over a life (with the
+ * bounds of the pack response's error), industry-style conductivity tables,
+ * the pack responses (analytic or surrogate), the `kind: rank` / `kind:
+ * table` config schema, and the text / CSV / Markdown / HDF5 writers. */
+#ifndef CPL_RANK_H
+#define CPL_RANK_H
+#include <stdio.h>
+
+#include "cpl_model.h"
+#include "pc_config.h"
+#include "pc_store.h"
+#include "sur.h"
+
+#define CPL_MAX_CAND 64
+
+/* ---- candidate defaults (FORGE.md) ---- */
+/* Proppant types: "white_sand", "resin_coated_sand", "lwc", "intermediate_ceramic", "bauxite".
+ * Meshes: "20/40", "30/50", "40/70", "100". Fills *pp for a (type, mesh) pair;
+ * PC_ERR_NOT_FOUND (raised, naming the allowed values) otherwise. */
+pc_status cpl_candidate_default(pc_ctx *ctx, const char *type, const char *mesh, cpl_proppant *pp);
+int cpl_candidate_ntypes(void);
+const char *cpl_candidate_type(int i);
+int cpl_candidate_nmeshes(void);
+const char *cpl_candidate_mesh(int i);
+/* Where each default comes from (one line per type), for docs and outputs. */
+const char *cpl_candidate_sources(void);
+
+/* ---- pack responses ---- */
+/* Surrogate response: calls sur_query with (d, sigma0_eff, m); out-of-domain
+ * is a recoverable RHS error (the step is retried smaller). ud = sur_model. */
+int cpl_response_surrogate(void *ud, const cpl_proppant *pp, double stress, double sigma0,
+                           cpl_pack_state *out);
+
+/* ---- ranking ---- */
+typedef enum { CPL_METRIC_MEAN = 0, CPL_METRIC_END, CPL_METRIC_THRESHOLD, CPL_METRIC_1D, CPL_METRIC_30D,
+               CPL_METRIC_1Y, CPL_METRIC_5Y, CPL_METRIC_20Y, CPL_NMETRIC } cpl_metric;
+extern const char *const cpl_metric_names[CPL_NMETRIC]; /* "mean", "end", "threshold", "1d", ... */
+
+typedef struct {
+  cpl_proppant pp;
+  int ok;                /* 1 evaluated; 0 failed: msg says why */
+  char msg[512];
+  cpl_result res;        /* the central run (z = 0) */
+  double metric;         /* value of the ranking metric (m^3, or s for threshold) */
+  double metric_lo;      /* at the pessimistic bound of the response (z = -1) */
+  double metric_hi;      /* at the optimistic bound (z = +1) */
+  double cond_lo[CPL_NREPORT], cond_hi[CPL_NREPORT]; /* conductivity bounds at the report times, m^3 */
+  int rank;              /* 1 = best; 0 when not evaluated */
+  int tie_first, tie_last; /* ranks whose [lo, hi] interval overlaps this one's (independent errors) */
+  int rank_minus, rank_plus; /* rank when every candidate is at -1 / +1 sigma (common-mode error) */
+} cpl_rank_entry;
+
+typedef struct {
+  cpl_metric metric;
+  int bounds;            /* 1: also run at z = -1, +1 (3x cost) */
+} cpl_rank_opts;
+
+/* Run every candidate (failures are recorded per entry, not fatal: the
+ * status is PC_OK unless memory ran out or the run was interrupted), then
+ * rank: metric descending (threshold: time descending, never = best), ties
+ * and order broken by name so that the order of the input does not matter. */
+pc_status cpl_rank_run(pc_ctx *ctx, const cpl_model_params *p, const cpl_response *resp,
+                       const cpl_rank_opts *o, cpl_rank_entry *e, int n, int quiet);
+/* order[k] = index of the entry ranked k+1 (evaluated ones first). */
+void cpl_rank_order(const cpl_rank_entry *e, int n, int *order);
+void cpl_rank_free(pc_ctx *ctx, cpl_rank_entry *e, int n);
+
+typedef enum { CPL_FMT_TEXT, CPL_FMT_CSV, CPL_FMT_MARKDOWN } cpl_format;
+void cpl_rank_print(FILE *out, cpl_format fmt, const cpl_rank_entry *e, int n, const cpl_model_params *p,
+                    const cpl_rank_opts *o, const char *response_name);
+pc_status cpl_rank_write(pc_store *st, const char *group, const cpl_rank_entry *e, int n,
+                         const cpl_model_params *p, const cpl_rank_opts *o, const char *response_name);
+
+/* ---- conductivity tables ---- */
+typedef struct {
+  pc_list stresses;      /* closure stresses, Pa */
+  pc_list times;         /* times at which the table is taken, s (50 h reference, long-term) */
+  double temperature;    /* K */
+  double concentration;  /* kg/m^2 */
+} cpl_table_opts;
+/* cond[(it * nstress + is) * n + ic] in m^3, perm likewise in m^2 (NAN where
+ * the run failed; msg of the first failure in ctx, status still PC_OK). */
+pc_status cpl_table_run(pc_ctx *ctx, const cpl_model_params *p, const cpl_response *resp,
+                        const cpl_table_opts *t, const cpl_proppant *c, int n, double *cond, double *perm);
+void cpl_table_print(FILE *out, cpl_format fmt, const cpl_table_opts *t, const cpl_proppant *c, int n,
+                     const double *cond, const double *perm, const char *response_name);
+pc_status cpl_table_write(pc_store *st, const char *group, const cpl_table_opts *t, const cpl_proppant *c,
+                          int n, const double *cond, const double *perm);
+
+/* ---- configs (`kind: rank`, `kind: table`) ---- */
+typedef struct {
+  cpl_model_params model;
+  cpl_analytic_params analytic;
+  cpl_rank_opts rank;
+  cpl_table_opts table;
+  int ncand;
+  cpl_proppant cand[CPL_MAX_CAND];
+  char method[PC_STR_MAX]; /* model.method points here */
+} cpl_study;
+/* Resolve a whole config: every problem becomes a diagnostic; PC_ERR_CONFIG if any. */
+pc_status cpl_study_resolve(pc_cfg *cfg, cpl_study *s);
+/* For `propcond check` (cli/kinds.c). */
+pc_status cpl_study_cfg_check(pc_cfg *cfg);
+
+#endif
