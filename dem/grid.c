@@ -41,6 +41,11 @@ typedef struct {
   const char *unit;   /* SI unit from the model's schema ("" when none) */
   int nvalues;
   char **values;      /* config text of each value (product), or lo/hi (lhs) */
+  /* linked axis: each value sets several keys together (key = the first) */
+  char name[128];     /* the axis' own name in the config (= key when not linked) */
+  int nsub;           /* 0: plain axis */
+  char sub[DEM_GRID_MAX_SUB][128];
+  char **subvals;     /* nvalues x nsub config texts */
 } grid_axis;
 
 struct dem_grid {
@@ -51,6 +56,7 @@ struct dem_grid {
   int npoints;
   dem_grid_point *points;
   char **vals;        /* npoints x naxes value strings (owned) */
+  int *vidx;          /* npoints x naxes value index (product sampling) */
   int nstresses;
   double stresses[DEM_GRID_MAX_STRESSES];
   char *text, *base_text;
@@ -70,6 +76,17 @@ const dem_grid_point *dem_grid_point_at(const dem_grid *g, int i)
 int dem_grid_naxes(const dem_grid *g) { return g ? g->naxes : 0; }
 const char *dem_grid_axis_key(const dem_grid *g, int a) { return g->axes[a].key; }
 const char *dem_grid_axis_unit(const dem_grid *g, int a) { return g->axes[a].unit; }
+int dem_grid_axis_nkeys(const dem_grid *g, int a) { return g->axes[a].nsub ? g->axes[a].nsub : 1; }
+const char *dem_grid_axis_subkey(const dem_grid *g, int a, int j)
+{
+  return g->axes[a].nsub ? g->axes[a].sub[j] : g->axes[a].key;
+}
+const char *dem_grid_point_subvalue(const dem_grid *g, int i, int a, int j)
+{
+  const grid_axis *ax = &g->axes[a];
+  if (!ax->nsub) return g->points[i].value[a];
+  return ax->subvals[g->vidx[i * g->naxes + a] * ax->nsub + j];
+}
 const dem_grid_model *dem_grid_model_of(const dem_grid *g) { return g->model; }
 int dem_grid_nstresses(const dem_grid *g) { return g->nstresses; }
 double dem_grid_stress(const dem_grid *g, int i) { return g->stresses[i]; }
@@ -84,7 +101,13 @@ void dem_grid_destroy(dem_grid **pg)
   for (int a = 0; a < g->naxes; a++) {
     for (int v = 0; v < g->axes[a].nvalues; v++) freestr(ctx, g->axes[a].values[v]);
     pc_free(ctx, g->axes[a].values, (size_t)g->axes[a].nvalues * sizeof(char *));
+    if (g->axes[a].subvals) {
+      size_t ns = (size_t)g->axes[a].nvalues * (size_t)g->axes[a].nsub;
+      for (size_t v = 0; v < ns; v++) freestr(ctx, g->axes[a].subvals[v]);
+      pc_free(ctx, g->axes[a].subvals, ns * sizeof(char *));
+    }
   }
+  if (g->vidx) pc_free(ctx, g->vidx, (size_t)g->npoints * (size_t)g->naxes * sizeof(int));
   if (g->points) {
     for (int i = 0; i < g->npoints; i++) {
       freestr(ctx, (char *)g->points[i].yaml);
@@ -162,6 +185,72 @@ static int node_text(const pc_node *n, char *buf, size_t cap)
   return 0;
 }
 
+/* A linked axis: a list of maps, each setting the same keys together, e.g.
+ *   proppant: [{particles.diameter: 0.31 mm, cell.diameter: 2.6 mm}, ...] */
+static pc_status read_linked(pc_ctx *ctx, pc_cfg *cfg, dem_grid *g, const grid_keys *k, const char *name,
+                             const pc_node *list, const char *shown)
+{
+  if (k->sampling == SAMPLING_LHS) {
+    pc_cfg_error(cfg, list, shown, "linked axes (lists of maps) need sampling: product");
+    return PC_ERR_CONFIG;
+  }
+  const pc_node *first = pc_node_item(list, 0);
+  int nsub = pc_node_len(first), n = pc_node_len(list);
+  if (nsub < 1 || nsub > DEM_GRID_MAX_SUB) {
+    pc_cfg_error(cfg, first, shown, "a linked axis sets 1 to %d keys per value, got %d", DEM_GRID_MAX_SUB, nsub);
+    return PC_ERR_CONFIG;
+  }
+  pc_status st = PC_OK;
+  for (int j = 0; j < nsub; j++) {
+    const char *sk = pc_node_key(first, j);
+    if (!schema_key(g->model->schema, sk) || strlen(sk) >= 128) {
+      const char *near = nearest_key(g->model->schema, sk);
+      pc_cfg_error(cfg, pc_node_item(first, j), shown, "'%s' is no key of a '%s' scene%s%s%s", sk, g->model->kind,
+                   near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
+      st = PC_ERR_CONFIG;
+    }
+  }
+  for (int v = 1; v < n; v++) {
+    const pc_node *it = pc_node_item(list, v);
+    int same = pc_node_len(it) == nsub;
+    for (int j = 0; same && j < nsub; j++) same = strcmp(pc_node_key(it, j), pc_node_key(first, j)) == 0;
+    if (!same) {
+      pc_cfg_error(cfg, it, shown, "value %d of a linked axis must set the same keys, in the same order, as the first", v + 1);
+      st = PC_ERR_CONFIG;
+    }
+  }
+  if (st != PC_OK) return st;
+  grid_axis *ax = &g->axes[g->naxes];
+  snprintf(ax->name, sizeof ax->name, "%s", name);
+  snprintf(ax->key, sizeof ax->key, "%s", pc_node_key(first, 0));
+  const pc_key *lead = schema_key(g->model->schema, ax->key);
+  ax->unit = lead->unit ? lead->unit : "";
+  ax->nsub = nsub;
+  for (int j = 0; j < nsub; j++) snprintf(ax->sub[j], sizeof ax->sub[j], "%s", pc_node_key(first, j));
+  ax->values = pc_calloc(ctx, (size_t)n, sizeof(char *));
+  ax->subvals = pc_calloc(ctx, (size_t)n * (size_t)nsub, sizeof(char *));
+  if (!ax->values || !ax->subvals) return PC_ERR_NOMEM;
+  ax->nvalues = n;
+  g->naxes++;
+  for (int v = 0; v < n; v++) {
+    const pc_node *it = pc_node_item(list, v);
+    for (int j = 0; j < nsub; j++) {
+      char buf[1024];
+      if (node_text(pc_node_item(it, j), buf, sizeof buf) != 0) {
+        pc_cfg_error(cfg, pc_node_item(it, j), shown, "value %d: '%s' is not a scalar or a list of scalars", v + 1,
+                     ax->sub[j]);
+        st = PC_ERR_CONFIG;
+        buf[0] = '\0';
+      }
+      ax->subvals[v * nsub + j] = pc_strdup(ctx, buf);
+      if (!ax->subvals[v * nsub + j]) return PC_ERR_NOMEM;
+    }
+    ax->values[v] = pc_strdup(ctx, ax->subvals[v * nsub]);
+    if (!ax->values[v]) return PC_ERR_NOMEM;
+  }
+  return st;
+}
+
 static pc_status read_axes(pc_ctx *ctx, pc_cfg *cfg, dem_grid *g, const grid_keys *k)
 {
   const pc_node *axes = pc_cfg_get(cfg, NULL, "axes");
@@ -185,6 +274,15 @@ static pc_status read_axes(pc_ctx *ctx, pc_cfg *cfg, dem_grid *g, const grid_key
     const pc_node *list = pc_node_item(axes, a);
     char shown[160];
     snprintf(shown, sizeof shown, "axes.%s", key);
+    int linked = pc_node_kind(list) == PC_NODE_SEQ && pc_node_len(list) > 0;
+    for (int v = 0; linked && v < pc_node_len(list); v++)
+      if (pc_node_kind(pc_node_item(list, v)) != PC_NODE_MAP) linked = 0;
+    if (linked) {
+      pc_status sl = read_linked(ctx, cfg, g, k, key, list, shown);
+      if (sl == PC_ERR_NOMEM) return sl;
+      if (sl != PC_OK) st = sl;
+      continue;
+    }
     const pc_key *sk = schema_key(g->model->schema, key);
     if (!sk) {
       const char *near = nearest_key(g->model->schema, key);
@@ -219,6 +317,7 @@ static pc_status read_axes(pc_ctx *ctx, pc_cfg *cfg, dem_grid *g, const grid_key
     }
     grid_axis *ax = &g->axes[g->naxes];
     snprintf(ax->key, sizeof ax->key, "%s", key);
+    snprintf(ax->name, sizeof ax->name, "%s", key);
     ax->unit = sk->unit ? sk->unit : "";
     int n = pc_node_len(list);
     ax->values = pc_calloc(ctx, (size_t)n, sizeof(char *));
@@ -282,11 +381,14 @@ static pc_status make_values(pc_ctx *ctx, pc_cfg *cfg, dem_grid *g, const grid_k
   g->vals = pc_calloc(ctx, (size_t)n * (size_t)g->naxes, sizeof(char *));
   if (!g->vals) return PC_ERR_NOMEM;
   if (k->sampling == SAMPLING_PRODUCT) {
+    g->vidx = pc_calloc(ctx, (size_t)n * (size_t)g->naxes, sizeof(int));
+    if (!g->vidx) return PC_ERR_NOMEM;
     /* Grid order: the first axis varies slowest (nested loops in file order). */
     for (long i = 0; i < n; i++) {
       long r = i;
       for (int a = g->naxes - 1; a >= 0; a--) {
         int nv = g->axes[a].nvalues;
+        g->vidx[i * g->naxes + a] = (int)(r % nv);
         g->vals[i * g->naxes + a] = pc_strdup(ctx, g->axes[a].values[r % nv]);
         if (!g->vals[i * g->naxes + a]) return PC_ERR_NOMEM;
         r /= nv;
@@ -368,8 +470,18 @@ static void point_label(const dem_grid *g, int i, char *buf, size_t cap)
 {
   size_t len = (size_t)snprintf(buf, cap, "point %d of %d (", i + 1, g->npoints);
   for (int a = 0; a < g->naxes && len < cap; a++)
-    len += (size_t)snprintf(buf + len, cap - len, "%s%s=%s", a ? ", " : "", g->axes[a].key,
-                            g->vals[i * g->naxes + a]);
+    if (g->axes[a].nsub == 0) {
+      len += (size_t)snprintf(buf + len, cap - len, "%s%s=%s", a ? ", " : "", g->axes[a].key,
+                              g->vals[i * g->naxes + a]);
+    } else {
+      const grid_axis *ax = &g->axes[a];
+      int v = g->vidx[i * g->naxes + a];
+      len += (size_t)snprintf(buf + len, cap - len, "%s%s=(", a ? ", " : "", ax->name);
+      for (int j = 0; j < ax->nsub && len < cap; j++)
+        len += (size_t)snprintf(buf + len, cap - len, "%s%s=%s", j ? ", " : "", ax->sub[j],
+                                ax->subvals[v * ax->nsub + j]);
+      if (len < cap) len += (size_t)snprintf(buf + len, cap - len, ")");
+    }
   if (len < cap) snprintf(buf + len, cap - len, ")");
 }
 
@@ -385,7 +497,15 @@ static pc_status make_point(pc_ctx *ctx, pc_cfg *cfg, dem_grid *g, const pc_cfg 
   pc_cfg *pc = NULL;
   PC_TRY(pc_cfg_clone(base, &pc));
   int before = pc_cfg_ndiag(pc);
-  for (int a = 0; a < g->naxes; a++) pc_cfg_set_value(pc, g->axes[a].key, pt->value[a]);
+  for (int a = 0; a < g->naxes; a++) {
+    const grid_axis *ax = &g->axes[a];
+    if (ax->nsub == 0) {
+      pc_cfg_set_value(pc, ax->key, pt->value[a]);
+      continue;
+    }
+    int v = g->vidx[i * g->naxes + a];
+    for (int j = 0; j < ax->nsub; j++) pc_cfg_set_value(pc, ax->sub[j], ax->subvals[v * ax->nsub + j]);
+  }
   void *params = pc_calloc(ctx, 1, g->model->params_size);
   if (!params) {
     pc_cfg_destroy(&pc);

@@ -72,6 +72,7 @@ typedef struct dem_grid dem_grid;
 
 #define DEM_GRID_MAX_AXES 16
 #define DEM_GRID_MAX_STRESSES 8
+#define DEM_GRID_MAX_SUB 8  /* keys of one linked axis */
 
 /* One point of a grid (owned by the grid; valid until dem_grid_destroy). */
 typedef struct {
@@ -100,6 +101,12 @@ const dem_grid_point *dem_grid_point_at(const dem_grid *g, int i);
 int dem_grid_naxes(const dem_grid *g);
 const char *dem_grid_axis_key(const dem_grid *g, int a);
 const char *dem_grid_axis_unit(const dem_grid *g, int a); /* SI unit or "" */
+/* Keys a point's value of axis a sets: 1 for a plain axis (its key), several
+ * for a linked axis (a list of maps; dem_grid_axis_key is its first key). */
+int dem_grid_axis_nkeys(const dem_grid *g, int a);
+const char *dem_grid_axis_subkey(const dem_grid *g, int a, int j);
+/* Config text point i gives key j of axis a. */
+const char *dem_grid_point_subvalue(const dem_grid *g, int i, int a, int j);
 const dem_grid_model *dem_grid_model_of(const dem_grid *g);
 /* Stresses (Pa) at which the summary reports K/K0. */
 int dem_grid_nstresses(const dem_grid *g);

@@ -384,8 +384,10 @@ pc_status dem_grid_writer_put(dem_grid_writer *w, const dem_grid_result *res, co
   PC_TRY(pc_store_attr_double(st, grp, "dt", res->counters.dt));
   for (int a = 0; a < dem_grid_naxes(g); a++) {
     char name[200];
-    snprintf(name, sizeof name, "axis.%s", dem_grid_axis_key(g, a));
-    PC_TRY(pc_store_attr_str(st, grp, name, pt->value[a]));
+    for (int j = 0; j < dem_grid_axis_nkeys(g, a); j++) {
+      snprintf(name, sizeof name, "axis.%s", dem_grid_axis_subkey(g, a, j));
+      PC_TRY(pc_store_attr_str(st, grp, name, dem_grid_point_subvalue(g, i, a, j)));
+    }
     snprintf(name, sizeof name, "axis.%s.si", dem_grid_axis_key(g, a));
     PC_TRY(pc_store_attr_double(st, grp, name, pt->si[a]));
   }

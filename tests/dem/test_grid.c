@@ -2,7 +2,7 @@
  * runner, on a toy model (fast, deterministic, can be told to fail) so that the
  * grid logic is tested apart from the DEM; tests/cli/test_grid.sh runs the real
  * DEM through `propcond grid`. */
-/* pc-test-cases: product lhs bad_configs threads_identical resume_and_cache failed_point interrupt */
+/* pc-test-cases: product linked lhs bad_configs threads_identical resume_and_cache failed_point interrupt */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
@@ -203,6 +203,45 @@ static int t_product(void)
   return 0;
 }
 
+static int has_diag(pc_cfg *cfg, const char *a, const char *b)
+{
+  for (int i = 0; i < pc_cfg_ndiag(cfg); i++)
+    if (strstr(pc_cfg_diag(cfg, i), a) && (!b || strstr(pc_cfg_diag(cfg, i), b))) return 1;
+  return 0;
+}
+
+static int t_linked(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_cfg *cfg = NULL;
+  const char *txt = "kind: grid\nbase: toy-base.yaml\naxes:\n  proppant:\n"
+                    "    - {particles.diameter: 0.31 mm, breakage.sigma0: 40 MPa}\n"
+                    "    - {particles.diameter: 0.73 mm, breakage.sigma0: 150 MPa}\n  seed: [1, 2, 3]\n";
+  dem_grid *g = grid_from(&ctx, "g-linked", txt, &cfg, 1);
+  CHECK(g != NULL, "linked grid not built");
+  if (!g) return 1;
+  CHECK(dem_grid_npoints(g) == 6, "%d points", dem_grid_npoints(g));
+  CHECK(strcmp(dem_grid_axis_key(g, 0), "particles.diameter") == 0, "lead key %s", dem_grid_axis_key(g, 0));
+  CHECK(dem_grid_axis_nkeys(g, 0) == 2, "%d keys", dem_grid_axis_nkeys(g, 0));
+  const toy_params *p4 = dem_grid_point_at(g, 4)->params; /* 2nd proppant, seed 2 */
+  CHECK_REL(p4->d, 0.73e-3, 1e-12);
+  CHECK_REL(p4->sigma0, 150e6, 1e-12);
+  CHECK(p4->seed == 2, "seed %ld", p4->seed);
+  CHECK_REL(dem_grid_point_at(g, 4)->si[0], 0.73e-3, 1e-12);
+  CHECK(strcmp(dem_grid_point_subvalue(g, 4, 0, 1), "150 MPa") == 0, "%s", dem_grid_point_subvalue(g, 4, 0, 1));
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  /* a linked value with other keys than the first is an error */
+  txt = "kind: grid\nbase: toy-base.yaml\naxes:\n  proppant:\n    - {particles.diameter: 0.31 mm}\n"
+        "    - {breakage.sigma0: 150 MPa}\n";
+  g = grid_from(&ctx, "g-linked2", txt, &cfg, 0);
+  CHECK(has_diag(cfg, "same keys", NULL), "mismatched linked values not found");
+  dem_grid_destroy(&g);
+  pc_cfg_destroy(&cfg);
+  return 0;
+}
+
 static int t_lhs(void)
 {
   pc_ctx ctx;
@@ -235,13 +274,6 @@ static int t_lhs(void)
   pc_cfg_destroy(&cfg2);
   dem_grid_destroy(&g);
   pc_cfg_destroy(&cfg);
-  return 0;
-}
-
-static int has_diag(pc_cfg *cfg, const char *a, const char *b)
-{
-  for (int i = 0; i < pc_cfg_ndiag(cfg); i++)
-    if (strstr(pc_cfg_diag(cfg, i), a) && (!b || strstr(pc_cfg_diag(cfg, i), b))) return 1;
   return 0;
 }
 
@@ -437,7 +469,7 @@ int main(int argc, char **argv)
     return 1;
   }
   static const pc_test_case cases[] = {
-      {"product", t_product},           {"lhs", t_lhs},
+      {"product", t_product},           {"linked", t_linked},           {"lhs", t_lhs},
       {"bad_configs", t_bad_configs},   {"threads_identical", t_threads_identical},
       {"resume_and_cache", t_resume_and_cache}, {"failed_point", t_failed_point},
       {"interrupt", t_interrupt},
