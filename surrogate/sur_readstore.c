@@ -83,16 +83,18 @@ static pc_status read_point(sur_dataset *ds, pc_store *st, read_ws *ws, const ch
 {
   pc_ctx *ctx = sur_dataset_ctx(ds);
   pc_ctx *sctx = pc_store_ctx(st); /* absent optional attrs raise there; cleared */
-  long complete = 1;
-  if (pc_store_get_attr_long(st, path, "complete", &complete) == PC_OK && complete == 0) return PC_OK;
+  /* docs/store.md: a grid point counts when complete = 1 and status =
+   * "complete"; a runner point without `complete` is half-written. The plain
+   * attr layout has neither. */
+  long complete = -1;
+  if (pc_store_get_attr_long(st, path, "complete", &complete) != PC_OK) complete = -1;
   pc_ctx_clear(sctx);
-  char *status = NULL; /* the grid runner marks failed points */
-  if (pc_store_get_attr_str(st, path, "status", &status) == PC_OK) {
-    int failed = strcmp(status, "failed") == 0;
-    pc_free(sctx, status, strlen(status) + 1);
-    if (failed) return PC_OK;
-  }
+  char *status = NULL;
+  int has_status = pc_store_get_attr_str(st, path, "status", &status) == PC_OK;
   pc_ctx_clear(sctx);
+  int status_ok = has_status && strcmp(status, "complete") == 0;
+  if (status) pc_free(sctx, status, strlen(status) + 1);
+  if (complete == 0 || (complete > 0 && has_status && !status_ok) || (complete < 0 && has_status)) return PC_OK;
   sur_curve_info info;
   memset(&info, 0, sizeof info);
   info.e0 = NAN;
@@ -111,6 +113,7 @@ static pc_status read_point(sur_dataset *ds, pc_store *st, read_ws *ws, const ch
   char tpath[600];
   if (snprintf(tpath, sizeof tpath, "%s/records", path) >= (int)sizeof tpath)
     return pc_raise(ctx, PC_ERR_INVALID, "store path too long: %s", path);
+  if (!pc_store_exists(st, tpath)) snprintf(tpath, sizeof tpath, "%s/curve", path); /* older name */
   size_t nr = 0;
   int nc = 0;
   double *data = NULL;
