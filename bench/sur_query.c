@@ -3,12 +3,23 @@
  * precomputed tensor grid) against a direct Gaussian-process prediction of the
  * same targets (what the query would cost without precomputing).
  * Usage: sur_query [NQUERIES] [INTERP] */
+#define _POSIX_C_SOURCE 200809L
 #include "sur_internal.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+
+/* CPU time of this thread (s): on a shared, loaded machine wall time also
+ * counts the time the thread waited for a core. */
+static double cpu_now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 int main(int argc, char **argv)
 {
@@ -51,14 +62,16 @@ int main(int argc, char **argv)
   sur_answer a;
   for (int i = 0; i < NP; i++) sur_query(m, &pts[i], sig[i], &a); /* warm */
   t0 = pc_now();
+  double c0 = cpu_now();
   for (long q = 0; q < nq; q++) {
     int i = (int)(q & (NP - 1));
     if (sur_query(m, &pts[i], sig[i], &a) != PC_OK) bad++;
     sink += a.k_ratio;
   }
-  double tq = pc_now() - t0;
+  double tq = pc_now() - t0, cq = cpu_now() - c0;
   printf("surrogate fit (mcdowell/%s, 48 curves): %.3f s\n", interp, tfit);
-  printf("sur_query: %ld queries, %.1f ns/query (%ld out of domain), checksum %.6g\n", nq, 1e9 * tq / nq, bad, sink);
+  printf("sur_query: %ld queries, %.1f ns/query wall, %.1f ns/query CPU (%ld out of domain), checksum %.6g\n", nq,
+         1e9 * tq / nq, 1e9 * cq / nq, bad, sink);
 
   /* direct GP: 5 targets over the 48 curves, without the tensor grid */
   const sur_interp_type *gp = sur_interp_find("gp");
@@ -74,6 +87,7 @@ int main(int argc, char **argv)
     if (gp->fit(&ctx, 2, NG, x, y, &st[j]) != PC_OK) return 1;
   long nd = nq / 20 > 1000 ? nq / 20 : 1000;
   t0 = pc_now();
+  c0 = cpu_now();
   for (long q = 0; q < nd; q++) {
     double xx[2] = {(double)(q % 97) / 96.0, (double)(q % 89) / 88.0}, mu, v;
     for (int j = 0; j < 5; j++) {
@@ -81,9 +95,9 @@ int main(int argc, char **argv)
       sink += mu + v;
     }
   }
-  double td = pc_now() - t0;
-  printf("direct GP (5 targets x 48 points, mean + variance): %.1f ns/prediction set, checksum %.6g\n",
-         1e9 * td / nd, sink);
+  double td = pc_now() - t0, cd = cpu_now() - c0;
+  printf("direct GP (5 targets x 48 points, mean + variance): %.1f ns wall, %.1f ns CPU per prediction set, "
+         "checksum %.6g\n", 1e9 * td / nd, 1e9 * cd / nd, sink);
   for (int j = 0; j < 5; j++) gp->destroy(&ctx, st[j]);
   free(pts);
   free(sig);
