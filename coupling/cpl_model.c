@@ -78,13 +78,15 @@ double cpl_hertz_embedment(const cpl_model_params *p, const cpl_proppant *pp, do
 void cpl_analytic_defaults(cpl_analytic_params *a)
 {
   /* Calibrated (docs/coupling.md): beta from the white-sand 20/40 crush rating
-   * (~10 % crushed at 6,000 psi); hertz_c and e0 = 0.8 by least squares on the
-   * CARBOHSP 20/40 bauxite permeability and width (2k-14k psi, rms log error 5 %);
-   * de_crush and fines_g: fragments a fifth of the parent size fill the voids. */
+   * (~10 % crushed at 6,000 psi); hertz_c, e0 = 0.85 and e_lim = 0.25 by least
+   * squares on the CARBOHSP 20/40 bauxite permeability and width (2k-14k psi,
+   * rms log error 7.5 %); de_crush and fines_g: fragments a fifth of the parent
+   * size fill the voids. */
   a->beta = 0.5;
   a->de_crush = 0.3;
   a->fines_g = 4.0;
-  a->hertz_c = 26.0;
+  a->hertz_c = 46.0;
+  a->e_lim = 0.25;
   a->k_rel_err = 0.3;
   a->strain_rel_err = 0.2;
 }
@@ -98,12 +100,10 @@ int cpl_response_analytic(void *ud, const cpl_proppant *pp, double stress, doubl
   double chi = -expm1(-pow(x, pp->weibull_m));
   double es = pp->grain_E / (2 * (1 - pp->grain_nu * pp->grain_nu));
   double eh = a->hertz_c * pow(stress / es, 2.0 / 3.0);
-  double e = pp->e0 - a->de_crush * chi - (1 + pp->e0) * eh;
-  /* A pack keeps some porosity: a softplus floor at e_min = 0.05 (width
-   * 0.005) avoids a kink and is exact (e = raw value) away from the floor. */
-  const double emin = 0.05, h = 0.005;
-  double de = (e - emin) / h;
-  e = de > 40 ? e : emin + h * log1p(exp(de));
+  /* void-ratio loss, saturating at e_lim (a crushed pack keeps its porosity) */
+  double span = pp->e0 - a->e_lim;
+  double loss = a->de_crush * chi + (1 + pp->e0) * eh;
+  double e = span > 0 ? a->e_lim + span * exp(-loss / span) : pp->e0;
   double s0 = 6 / pp->diameter * (1 + a->fines_g * chi);
   out->void_ratio = e;
   out->permeability = e * e * e / ((1 + e) * 5 * s0 * s0);
@@ -154,7 +154,7 @@ void cpl_model_defaults(cpl_model_params *p)
   p->sc_rate_cap = 1e12;
   p->emb_tau = 2 * DAY;
   p->emb_factor = 2.0;
-  p->ps_rate = 0.1 / (14 * DAY * 1.4427); /* e-folding to ps_max in ~2 weeks at the reference */
+  p->ps_rate = 0.1 / (14 * DAY); /* ps_max / e-folding time of 2 weeks at the reference */
   p->ps_Ea = 75e3;
   p->ps_T_ref = 200 + 273.15;
   p->ps_sigma_ref = 25 * MPA;

@@ -67,14 +67,16 @@ typedef struct {
 
 /* Analytic, no-DEM response (lower fidelity; docs/coupling.md): Weibull
  * crushed fraction chi = 1 - exp(-(beta s'/s_s(d))^m), s_s(d) = sigma0
- * (d/d_ref)^(-3/m); void ratio e = e0 - de_crush chi - (1+e0) c_H (s'/E*)^(2/3)
- * (Hertzian elastic part); specific surface S0 = 6/d (1 + g chi) for fines;
+ * (d/d_ref)^(-3/m); void-ratio loss L = de_crush chi + (1+e0) c_H (s'/E*)^(2/3)
+ * (Hertz-type compaction), saturating: e = e_lim + (e0 - e_lim) exp(-L/(e0 - e_lim));
+ * specific surface S0 = 6/d (1 + g chi) for fines;
  * K = e^3/((1+e) 5 S0^2) (Kozeny-Carman, C = 5). */
 typedef struct {
   double beta;          /* grain stress / pack stress (force-chain amplification), - */
   double de_crush;      /* void-ratio loss when every grain has crushed, - */
   double fines_g;       /* specific-surface gain of a fully crushed pack, - */
   double hertz_c;       /* coefficient of the Hertzian strain (s'/E*)^(2/3), - */
+  double e_lim;         /* void ratio a fully compacted, crushed pack tends to, - */
   double k_rel_err;     /* stated 1-sigma relative error of K, - */
   double strain_rel_err;/* stated 1-sigma relative error of the strain, - */
 } cpl_analytic_params;

@@ -86,7 +86,7 @@ pc_status cpl_candidate_default(pc_ctx *ctx, const char *type, const char *mesh,
   pp->d_ref = 0.5e-3;
   pp->weibull_m = t->m;
   pp->density = t->density;
-  pp->e0 = 0.8; /* calibrated with the analytic response (cpl_model.c) */
+  pp->e0 = 0.85; /* calibrated with the analytic response (cpl_model.c) */
   pp->grain_E = t->E;
   pp->grain_nu = t->nu;
   pp->sc_n = t->sc_n;
@@ -247,7 +247,7 @@ static void fmt_time(char *buf, size_t n, double t)
 {
   if (!isfinite(t))
     snprintf(buf, n, "never");
-  else if (t < DAY)
+  else if (t < 3 * DAY)
     snprintf(buf, n, "%.3g h", t / 3600);
   else if (t < YEAR)
     snprintf(buf, n, "%.3g d", t / DAY);

@@ -64,7 +64,8 @@ static int all_off_exact(void)
   double stress = p.shmin0 - 16.25 * MPA;
   cpl_pack_state eq;
   CHECK(cpl_response_analytic(&a, &test_pp, stress, test_pp.sigma0, &eq) == 0, "response");
-  double c = eq.permeability * cpl_initial_width(&p, &test_pp) * (1 - eq.strain);
+  double width = cpl_initial_width(&p, &test_pp) * (1 - eq.strain);
+  double c = eq.permeability * width; /* C = K x width, exactly */
   CHECK(res.nstate == 1, "only the conductivity integral: %d states", res.nstate);
   CHECK(res.ntraj > 10, "trajectory rows %zu", res.ntraj);
   for (size_t i = 0; i < res.ntraj; i++) {
@@ -305,7 +306,7 @@ static int analytic_vs_carbo(void)
 {
   static const double psi[7] = {2000, 4000, 6000, 8000, 10000, 12000, 14000};
   static const double darcy[7] = {540, 440, 370, 300, 245, 200, 150};
-  cpl_proppant bx = {"bauxite 20/40", "bauxite", "20/40", 0.73e-3, 160e6, 0.5e-3, 8, 3600, 0.8, 250e9, 0.2,
+  cpl_proppant bx = {"bauxite 20/40", "bauxite", "20/40", 0.73e-3, 160e6, 0.5e-3, 8, 3600, 0.85, 250e9, 0.2,
                      60, 50e3, 0.05};
   cpl_analytic_params a;
   cpl_analytic_defaults(&a);
