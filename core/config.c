@@ -14,20 +14,20 @@
 #include <yaml.h>
 
 #define PATH_MAX_LEN 512
-#define MAX_DEPTH 64
+#define MAX_DEPTH    64
 
 struct pc_node {
   pc_node_type type;
-  char *text;       /* scalar text (owned); NULL for containers */
-  int quoted;       /* scalar written quoted or as a block: a string, never a null/bool */
-  int line, col;    /* 1-based position in the file; 0 for --set nodes */
-  int set_idx;      /* index into cfg->sets when the node came from --set, else -1 */
-  int used;         /* consumed by a schema or an accessor (whole subtree accepted) */
-  int touched;      /* a descendant was consumed (maps/seqs): check_unknown recurses */
-  int reported;     /* already has a diagnostic: no second one about it */
+  char *text;    /* scalar text (owned); NULL for containers */
+  int quoted;    /* scalar written quoted or as a block: a string, never a null/bool */
+  int line, col; /* 1-based position in the file; 0 for --set nodes */
+  int set_idx;   /* index into cfg->sets when the node came from --set, else -1 */
+  int used;      /* consumed by a schema or an accessor (whole subtree accepted) */
+  int touched;   /* a descendant was consumed (maps/seqs): check_unknown recurses */
+  int reported;  /* already has a diagnostic: no second one about it */
   int n, cap;
-  pc_node **kids;   /* seq items / map values */
-  pc_node **keys;   /* map keys (scalar nodes); NULL for seqs */
+  pc_node **kids; /* seq items / map values */
+  pc_node **keys; /* map keys (scalar nodes); NULL for seqs */
   pc_node *parent;
 };
 
@@ -37,17 +37,17 @@ typedef struct {
 } strvec;
 
 struct pc_cfg {
-  pc_ctx *ctx;       /* borrowed: must outlive the cfg (clones share it) */
-  pc_units *units;   /* borrowed */
+  pc_ctx *ctx;     /* borrowed: must outlive the cfg (clones share it) */
+  pc_units *units; /* borrowed */
   char *name;
   char *text;
   size_t text_len;
   pc_node *root;
-  int broken;        /* syntax error or a top level that is not a map: resolve adds nothing */
-  int nomem;         /* an allocation failed: sticky, reported as PC_ERR_NOMEM */
-  strvec sets;       /* paths given with --set, cited in place of FILE:LINE:COL */
+  int broken;  /* syntax error or a top level that is not a map: resolve adds nothing */
+  int nomem;   /* an allocation failed: sticky, reported as PC_ERR_NOMEM */
+  strvec sets; /* paths given with --set, cited in place of FILE:LINE:COL */
   strvec diags;
-  strvec known;      /* every full key a schema asked for, for "did you mean" hints */
+  strvec known; /* every full key a schema asked for, for "did you mean" hints */
   pc_resolved *res;
   int nres, capres;
 };
@@ -66,7 +66,10 @@ static char *dup_n(pc_cfg *cfg, const char *s, size_t n)
   return p;
 }
 
-static char *dup_s(pc_cfg *cfg, const char *s) { return dup_n(cfg, s, strlen(s)); }
+static char *dup_s(pc_cfg *cfg, const char *s)
+{
+  return dup_n(cfg, s, strlen(s));
+}
 
 static void free_s(pc_cfg *cfg, char *s)
 {
@@ -94,7 +97,8 @@ static int strvec_push(pc_cfg *cfg, strvec *sv, char *s)
 
 static void strvec_free(pc_cfg *cfg, strvec *sv)
 {
-  for (int i = 0; i < sv->n; i++) free_s(cfg, sv->v[i]);
+  for (int i = 0; i < sv->n; i++)
+    free_s(cfg, sv->v[i]);
   if (sv->v) pc_free(cfg->ctx, sv->v, (size_t)sv->cap * sizeof *sv->v);
   sv->v = NULL;
   sv->n = sv->cap = 0;
@@ -114,8 +118,10 @@ static int edit_distance(const char *a, const char *b)
   size_t la = strlen(a), lb = strlen(b);
   if (la >= M || lb >= M) return 99;
   int d[M][M];
-  for (size_t i = 0; i <= la; i++) d[i][0] = (int)i;
-  for (size_t j = 0; j <= lb; j++) d[0][j] = (int)j;
+  for (size_t i = 0; i <= la; i++)
+    d[i][0] = (int)i;
+  for (size_t j = 0; j <= lb; j++)
+    d[0][j] = (int)j;
   for (size_t i = 1; i <= la; i++)
     for (size_t j = 1; j <= lb; j++) {
       int cost = a[i - 1] != b[j - 1];
@@ -254,8 +260,8 @@ static int map_find(const pc_node *map, const char *key)
 
 static pc_node *node_clone(pc_cfg *dst, const pc_node *src)
 {
-  pc_node *nd = node_new(dst, src->type, src->text, src->text ? strlen(src->text) : 0, src->line,
-                         src->col, src->set_idx);
+  pc_node *nd = node_new(dst, src->type, src->text, src->text ? strlen(src->text) : 0, src->line, src->col,
+                         src->set_idx);
   if (!nd) return NULL;
   nd->quoted = src->quoted;
   nd->used = src->used;
@@ -278,7 +284,8 @@ static void mark_used(pc_node *nd)
 {
   nd->used = 1;
   nd->touched = 1;
-  for (int i = 0; i < nd->n; i++) mark_used(nd->kids[i]);
+  for (int i = 0; i < nd->n; i++)
+    mark_used(nd->kids[i]);
 }
 
 /* Plain empty scalars, "~" and "null" are YAML nulls: "key:" with no value. */
@@ -359,14 +366,18 @@ void pc_cfg_error(pc_cfg *cfg, const pc_node *at, const char *key, const char *f
   va_end(ap);
 }
 
-int pc_cfg_ndiag(const pc_cfg *cfg) { return cfg ? cfg->diags.n : 0; }
+int pc_cfg_ndiag(const pc_cfg *cfg)
+{
+  return cfg ? cfg->diags.n : 0;
+}
 const char *pc_cfg_diag(const pc_cfg *cfg, int i)
 {
   return (cfg && i >= 0 && i < cfg->diags.n) ? cfg->diags.v[i] : NULL;
 }
 void pc_cfg_print_diags(const pc_cfg *cfg, FILE *out)
 {
-  for (int i = 0; cfg && i < cfg->diags.n; i++) fprintf(out ? out : stderr, "%s\n", cfg->diags.v[i]);
+  for (int i = 0; cfg && i < cfg->diags.n; i++)
+    fprintf(out ? out : stderr, "%s\n", cfg->diags.v[i]);
 }
 
 /* Raise the summary of the diagnostics added since `before` into ctx. */
@@ -383,9 +394,9 @@ static pc_status raise_config(pc_cfg *cfg, int before)
 
 typedef struct {
   char problem[512];
-  int line, col;     /* 1-based */
+  int line, col; /* 1-based */
   char key[PATH_MAX_LEN];
-  int failed;        /* 1 syntax, 2 out of memory */
+  int failed; /* 1 syntax, 2 out of memory */
 } parse_error;
 
 /* Byte offset -> 1-based line/column (libyaml's reader errors give only an offset). */
@@ -406,8 +417,8 @@ static void offset_to_pos(const char *text, size_t len, size_t off, int *line, i
 
 typedef struct {
   pc_node *node;
-  pc_node *key;     /* map waiting for its value (key already read) */
-  int orphan;       /* value of a duplicated key: built, then thrown away */
+  pc_node *key; /* map waiting for its value (key already read) */
+  int orphan;   /* value of a duplicated key: built, then thrown away */
 } level;
 
 static void set_error(parse_error *e, int line, int col, const char *fmt, ...)
@@ -468,8 +479,9 @@ static pc_node *parse_text(pc_cfg *cfg, const char *text, size_t len, int set_id
       }
       size_t off = parser.error == YAML_READER_ERROR ? parser.problem_offset : parser.problem_mark.index;
       int tab = off < len && text[off] == '\t';
-      set_error(err, line, col, "YAML syntax error: %s%s%s%s", parser.problem ? parser.problem : "invalid YAML",
-                parser.context ? " (" : "", parser.context ? parser.context : "", parser.context ? ")" : "");
+      set_error(err, line, col, "YAML syntax error: %s%s%s%s",
+                parser.problem ? parser.problem : "invalid YAML", parser.context ? " (" : "",
+                parser.context ? parser.context : "", parser.context ? ")" : "");
       if (tab) appendf(err->problem, sizeof err->problem, "; a tab: YAML indents with spaces only");
       if (parser.error == YAML_READER_ERROR)
         appendf(err->problem, sizeof err->problem, " (the file must be UTF-8 text)");
@@ -495,8 +507,8 @@ static pc_node *parse_text(pc_cfg *cfg, const char *text, size_t len, int set_id
       stack_path(st, depth, err->key, sizeof err->key);
       break;
     case YAML_SCALAR_EVENT:
-      nd = node_new(cfg, PC_NODE_SCALAR, (const char *)ev.data.scalar.value, ev.data.scalar.length, line,
-                    col, set_idx);
+      nd = node_new(cfg, PC_NODE_SCALAR, (const char *)ev.data.scalar.value, ev.data.scalar.length, line, col,
+                    set_idx);
       if (nd) nd->quoted = ev.data.scalar.style != YAML_PLAIN_SCALAR_STYLE;
       break;
     case YAML_SEQUENCE_START_EVENT:
@@ -689,8 +701,7 @@ static pc_status load_text(pc_ctx *ctx, pc_units *units, const char *name, char 
   return raise_config(cfg, 0);
 }
 
-pc_status pc_cfg_load_string(pc_ctx *ctx, pc_units *units, const char *name, const char *text,
-                             pc_cfg **out)
+pc_status pc_cfg_load_string(pc_ctx *ctx, pc_units *units, const char *name, const char *text, pc_cfg **out)
 {
   *out = NULL;
   if (!text) return pc_raise(ctx, PC_ERR_INVALID, "pc_cfg_load_string: NULL text");
@@ -765,11 +776,14 @@ pc_status pc_cfg_clone(const pc_cfg *src, pc_cfg **out)
   const strvec *from[3] = {&src->sets, &src->diags, &src->known};
   strvec *to[3] = {&cfg->sets, &cfg->diags, &cfg->known};
   for (int k = 0; k < 3 && !cfg->nomem; k++)
-    for (int i = 0; i < from[k]->n && !cfg->nomem; i++) strvec_push(cfg, to[k], dup_s(cfg, from[k]->v[i]));
+    for (int i = 0; i < from[k]->n && !cfg->nomem; i++)
+      strvec_push(cfg, to[k], dup_s(cfg, from[k]->v[i]));
   if (!cfg->nomem && src->nres > 0) {
     cfg->res = pc_calloc(cfg->ctx, (size_t)src->nres, sizeof *cfg->res);
-    if (!cfg->res) cfg->nomem = 1;
-    else cfg->capres = src->nres;
+    if (!cfg->res)
+      cfg->nomem = 1;
+    else
+      cfg->capres = src->nres;
     for (int i = 0; i < src->nres && !cfg->nomem; i++) {
       pc_resolved r = src->res[i];
       r.path = dup_s(cfg, src->res[i].path);
@@ -797,10 +811,22 @@ const char *pc_cfg_kind(const pc_cfg *cfg)
   return v->text;
 }
 
-const char *pc_cfg_filename(const pc_cfg *cfg) { return cfg ? cfg->name : NULL; }
-const char *pc_cfg_text(const pc_cfg *cfg) { return cfg ? cfg->text : NULL; }
-pc_ctx *pc_cfg_ctx(const pc_cfg *cfg) { return cfg ? cfg->ctx : NULL; }
-pc_units *pc_cfg_units(const pc_cfg *cfg) { return cfg ? cfg->units : NULL; }
+const char *pc_cfg_filename(const pc_cfg *cfg)
+{
+  return cfg ? cfg->name : NULL;
+}
+const char *pc_cfg_text(const pc_cfg *cfg)
+{
+  return cfg ? cfg->text : NULL;
+}
+pc_ctx *pc_cfg_ctx(const pc_cfg *cfg)
+{
+  return cfg ? cfg->ctx : NULL;
+}
+pc_units *pc_cfg_units(const pc_cfg *cfg)
+{
+  return cfg ? cfg->units : NULL;
+}
 
 /* -------------------------------------------------------------- overrides */
 
@@ -828,8 +854,8 @@ pc_status pc_cfg_set_value(pc_cfg *cfg, const char *path, const char *value_text
   snprintf(shown, sizeof shown, "%s", path ? path : "");
   if (!path || !valid_path(path) || strlen(path) >= PATH_MAX_LEN) {
     char line[PATH_MAX_LEN + 128];
-    snprintf(line, sizeof line, "--set %s: malformed override: the key must be a dotted path of names (a.b.c)",
-             shown);
+    snprintf(line, sizeof line,
+             "--set %s: malformed override: the key must be a dotted path of names (a.b.c)", shown);
     strvec_push(cfg, &cfg->diags, dup_s(cfg, line));
     return raise_config(cfg, before);
   }
@@ -906,18 +932,21 @@ pc_status pc_cfg_set(pc_cfg *cfg, const char *assignment)
   if (!eq || eq == assignment) {
     int before = cfg->diags.n;
     char line[PATH_MAX_LEN + 128];
-    snprintf(line, sizeof line, "--set %s: malformed override: expected key.path=value", assignment ? assignment : "");
+    snprintf(line, sizeof line, "--set %s: malformed override: expected key.path=value",
+             assignment ? assignment : "");
     strvec_push(cfg, &cfg->diags, dup_s(cfg, line));
     return raise_config(cfg, before);
   }
   char path[PATH_MAX_LEN];
   size_t n = (size_t)(eq - assignment);
-  while (n > 0 && assignment[n - 1] == ' ') n--;
+  while (n > 0 && assignment[n - 1] == ' ')
+    n--;
   if (n >= sizeof path) n = sizeof path - 1;
   memcpy(path, assignment, n);
   path[n] = '\0';
   const char *v = eq + 1;
-  while (*v == ' ') v++;
+  while (*v == ' ')
+    v++;
   return pc_cfg_set_value(cfg, path, v);
 }
 
@@ -941,7 +970,8 @@ static int record_resolved(pc_cfg *cfg, const char *path, const char *text, doub
     }
   if (cfg->nres == cfg->capres) {
     int nc = cfg->capres ? 2 * cfg->capres : 16;
-    pc_resolved *nr = pc_realloc(cfg->ctx, cfg->res, (size_t)cfg->capres * sizeof *nr, (size_t)nc * sizeof *nr);
+    pc_resolved *nr =
+        pc_realloc(cfg->ctx, cfg->res, (size_t)cfg->capres * sizeof *nr, (size_t)nc * sizeof *nr);
     if (!nr) {
       cfg->nomem = 1;
       goto fail;
@@ -961,12 +991,18 @@ fail:
 static const char *type_desc(const pc_key *k, char *buf, size_t n)
 {
   switch (k->type) {
-  case PC_KEY_REAL: return "a number";
-  case PC_KEY_INT: return "an integer";
-  case PC_KEY_BOOL: return "true or false";
-  case PC_KEY_STRING: return "a text value";
-  case PC_KEY_ENUM: return "one of the choices";
-  case PC_KEY_REAL_LIST: return "a number or a list of numbers";
+  case PC_KEY_REAL:
+    return "a number";
+  case PC_KEY_INT:
+    return "an integer";
+  case PC_KEY_BOOL:
+    return "true or false";
+  case PC_KEY_STRING:
+    return "a text value";
+  case PC_KEY_ENUM:
+    return "one of the choices";
+  case PC_KEY_REAL_LIST:
+    return "a number or a list of numbers";
   case PC_KEY_QUANTITY:
     snprintf(buf, n, "a %s", pc_units_family(k->unit));
     return buf;
@@ -977,7 +1013,10 @@ static const char *type_desc(const pc_key *k, char *buf, size_t n)
   return "a value";
 }
 
-static int has_range(const pc_key *k) { return k->min <= k->max; }
+static int has_range(const pc_key *k)
+{
+  return k->min <= k->max;
+}
 
 static void range_text(const pc_key *k, char *buf, size_t n)
 {
@@ -991,13 +1030,15 @@ static void range_text(const pc_key *k, char *buf, size_t n)
 /* Parse a plain decimal number filling the whole text (blanks around allowed). */
 static int parse_real_text(const char *s, double *x)
 {
-  while (isspace((unsigned char)*s)) s++;
+  while (isspace((unsigned char)*s))
+    s++;
   if (!*s) return -1;
   char *end;
   errno = 0;
   double v = strtod(s, &end);
   if (end == s) return -1;
-  while (isspace((unsigned char)*end)) end++;
+  while (isspace((unsigned char)*end))
+    end++;
   if (*end) return -1;
   for (const char *p = s; p < end; p++)
     if (isalpha((unsigned char)*p) && *p != 'e' && *p != 'E') return -1; /* no inf, nan, hex */
@@ -1027,7 +1068,8 @@ static int convert_scalar(pc_cfg *cfg, const pc_key *k, const pc_node *v, const 
     return -1;
   }
   if (is_null(v)) {
-    diag(cfg, at, shown, "%s%sno value given; expected %s%s", pre, item, type_desc(k, buf, sizeof buf), allowed);
+    diag(cfg, at, shown, "%s%sno value given; expected %s%s", pre, item, type_desc(k, buf, sizeof buf),
+         allowed);
     return -1;
   }
   double x = NAN;
@@ -1051,16 +1093,19 @@ static int convert_scalar(pc_cfg *cfg, const pc_key *k, const pc_node *v, const 
   }
   case PC_KEY_INT: {
     const char *s = t;
-    while (isspace((unsigned char)*s)) s++;
+    while (isspace((unsigned char)*s))
+      s++;
     char *end;
     errno = 0;
     long l = strtol(s, &end, 10);
     const char *e = end;
-    while (isspace((unsigned char)*e)) e++;
+    while (isspace((unsigned char)*e))
+      e++;
     double dummy;
     if (end == s || *e) {
       if (parse_real_text(t, &dummy) == 0)
-        diag(cfg, at, shown, "%s%sexpected an integer, got '%s' (not a whole number)%s", pre, item, t, allowed);
+        diag(cfg, at, shown, "%s%sexpected an integer, got '%s' (not a whole number)%s", pre, item, t,
+             allowed);
       else
         diag(cfg, at, shown, "%s%sexpected an integer, got '%s'%s", pre, item, t, allowed);
       return -1;
@@ -1108,13 +1153,15 @@ static char *list_text(pc_cfg *cfg, const pc_node *v)
   if (v->type == PC_NODE_SCALAR) return dup_s(cfg, v->text);
   char buf[PC_MSG_MAX] = "[";
   for (int i = 0; i < v->n; i++)
-    appendf(buf, sizeof buf, "%s%s", i ? ", " : "", v->kids[i]->type == PC_NODE_SCALAR ? v->kids[i]->text : "?");
+    appendf(buf, sizeof buf, "%s%s", i ? ", " : "",
+            v->kids[i]->type == PC_NODE_SCALAR ? v->kids[i]->text : "?");
   appendf(buf, sizeof buf, "]");
   return dup_s(cfg, buf);
 }
 
 /* Convert node v for key k into the target. Returns 0, or -1 after a diagnostic. */
-static int convert_key(pc_cfg *cfg, const pc_key *k, const pc_node *v, const char *shown, int deflt, void *target)
+static int convert_key(pc_cfg *cfg, const pc_key *k, const pc_node *v, const char *shown, int deflt,
+                       void *target)
 {
   char *field = (char *)target + k->offset;
   const pc_node *at = deflt ? NULL : v;
@@ -1158,7 +1205,8 @@ static int convert_key(pc_cfg *cfg, const pc_key *k, const pc_node *v, const cha
       return -1;
     }
     if (strlen(text) >= PC_STR_MAX) {
-      diag(cfg, at, shown, "%stext is %zu characters long (allowed: at most %d)", pre, strlen(text), PC_STR_MAX - 1);
+      diag(cfg, at, shown, "%stext is %zu characters long (allowed: at most %d)", pre, strlen(text),
+           PC_STR_MAX - 1);
       return -1;
     }
     memcpy(field, text, strlen(text) + 1);
@@ -1185,7 +1233,8 @@ static int convert_key(pc_cfg *cfg, const pc_key *k, const pc_node *v, const cha
         diag(cfg, at, shown, "%sexpected one of the choices, got a %s (allowed: %s)", pre,
              v->type == PC_NODE_SEQ ? "list" : "map", list);
       else if (best[0])
-        diag(cfg, at, shown, "%s'%s' is not a valid choice; did you mean '%s'? (allowed: %s)", pre, text, best, list);
+        diag(cfg, at, shown, "%s'%s' is not a valid choice; did you mean '%s'? (allowed: %s)", pre, text,
+             best, list);
       else
         diag(cfg, at, shown, "%s'%s' is not a valid choice (allowed: %s)", pre, text, list);
       return -1;
@@ -1330,7 +1379,8 @@ static pc_status resolve_keys(pc_cfg *cfg, const pc_schema *schema, pc_node *bas
       pc_node *dv = parse_text(cfg, k->def, strlen(k->def), -1, &err, NULL);
       if (cfg->nomem) break;
       if (err.failed || !dv) {
-        diag(cfg, NULL, full, "invalid default '%s' (a schema bug): %s", k->def, err.failed ? err.problem : "empty");
+        diag(cfg, NULL, full, "invalid default '%s' (a schema bug): %s", k->def,
+             err.failed ? err.problem : "empty");
       } else {
         convert_key(cfg, k, dv, full, 1, target);
       }
@@ -1341,7 +1391,8 @@ static pc_status resolve_keys(pc_cfg *cfg, const pc_schema *schema, pc_node *bas
      * key misspelt: report that once instead of "missing". */
     char want[PATH_MAX_LEN];
     const char *dot = missing_seg ? strchr(missing_seg, '.') : NULL;
-    snprintf(want, sizeof want, "%.*s", (int)(dot ? (size_t)(dot - missing_seg) : strlen(missing_seg ? missing_seg : "")),
+    snprintf(want, sizeof want, "%.*s",
+             (int)(dot ? (size_t)(dot - missing_seg) : strlen(missing_seg ? missing_seg : "")),
              missing_seg ? missing_seg : "");
     int ms = base ? misspelt_sibling(parent, want, schema) : -1;
     if (ms >= 0) {
@@ -1382,7 +1433,8 @@ pc_status pc_cfg_resolve(pc_cfg *cfg, const pc_schema *schema, const char *prefi
     if (cur->type != PC_NODE_MAP) {
       int before = cfg->diags.n;
       if (!cur->reported)
-        diag(cfg, cur, sofar, "expected a map of keys, got %s", cur->type == PC_NODE_SEQ ? "a list" : "a single value");
+        diag(cfg, cur, sofar, "expected a map of keys, got %s",
+             cur->type == PC_NODE_SEQ ? "a list" : "a single value");
       cur->reported = 1;
       cur->used = 1;
       return raise_config(cfg, before);
@@ -1404,7 +1456,8 @@ pc_status pc_cfg_resolve(pc_cfg *cfg, const pc_schema *schema, const char *prefi
   if (cur && cur->type != PC_NODE_MAP) {
     int before = cfg->diags.n;
     if (!cur->reported)
-      diag(cfg, cur, prefix, "expected a map of keys, got %s", cur->type == PC_NODE_SEQ ? "a list" : "a single value");
+      diag(cfg, cur, prefix, "expected a map of keys, got %s",
+           cur->type == PC_NODE_SEQ ? "a list" : "a single value");
     cur->reported = 1;
     cur->used = 1;
     return raise_config(cfg, before);
@@ -1438,7 +1491,9 @@ pc_status pc_cfg_resolve_node(pc_cfg *cfg, const pc_schema *schema, const pc_nod
   if (!m || m->type != PC_NODE_MAP) {
     int before = cfg->diags.n;
     diag(cfg, m, keyprefix, "expected a map of keys, got %s",
-         !m ? "nothing" : m->type == PC_NODE_SEQ ? "a list" : "a single value");
+         !m                       ? "nothing"
+         : m->type == PC_NODE_SEQ ? "a list"
+                                  : "a single value");
     if (m) {
       m->reported = 1;
       m->used = 1;
@@ -1448,8 +1503,8 @@ pc_status pc_cfg_resolve_node(pc_cfg *cfg, const pc_schema *schema, const pc_nod
   return resolve_keys(cfg, schema, m, keyprefix ? keyprefix : "", m, target);
 }
 
-pc_status pc_cfg_quantity(pc_cfg *cfg, const pc_node *n, const char *key, const char *si, double min, double max,
-                          double *value)
+pc_status pc_cfg_quantity(pc_cfg *cfg, const pc_node *n, const char *key, const char *si, double min,
+                          double max, double *value)
 {
   int before = cfg->diags.n;
   pc_key k = {key, PC_KEY_QUANTITY, si, min, max, NULL, 0, NULL, NULL};
@@ -1465,8 +1520,8 @@ pc_status pc_cfg_quantity(pc_cfg *cfg, const pc_node *n, const char *key, const 
 
 /* ---------------------------------------------------------- unknown keys */
 
-static void hint_for(const pc_cfg *cfg, const char *parent, const char *given, char *hint, size_t hn, char *allowed,
-                     size_t an)
+static void hint_for(const pc_cfg *cfg, const char *parent, const char *given, char *hint, size_t hn,
+                     char *allowed, size_t an)
 {
   size_t pl = strlen(parent);
   int bestd = 99, count = 0;
@@ -1490,8 +1545,10 @@ static void hint_for(const pc_cfg *cfg, const char *parent, const char *given, c
       if (strcmp(seen[j], seg) == 0) dup = 1;
     if (dup) continue;
     if (nseen < 32) snprintf(seen[nseen++], sizeof seen[0], "%s", seg);
-    if (count < 16) appendf(allowed, an, "%s%s", count ? ", " : "", seg);
-    else if (count == 16) appendf(allowed, an, ", ...");
+    if (count < 16)
+      appendf(allowed, an, "%s%s", count ? ", " : "", seg);
+    else if (count == 16)
+      appendf(allowed, an, ", ...");
     count++;
     if (close_match(given, seg) && edit_distance(given, seg) < bestd) {
       bestd = edit_distance(given, seg);
@@ -1541,7 +1598,10 @@ pc_status pc_cfg_check_unknown(pc_cfg *cfg)
 
 /* ------------------------------------------------------------- resolved */
 
-int pc_cfg_nresolved(const pc_cfg *cfg) { return cfg ? cfg->nres : 0; }
+int pc_cfg_nresolved(const pc_cfg *cfg)
+{
+  return cfg ? cfg->nres : 0;
+}
 const pc_resolved *pc_cfg_resolved(const pc_cfg *cfg, int i)
 {
   return (cfg && i >= 0 && i < cfg->nres) ? &cfg->res[i] : NULL;
@@ -1578,8 +1638,10 @@ void pc_cfg_print_resolved(const pc_cfg *cfg, FILE *out)
   for (int i = 0; cfg && i < cfg->nres; i++) {
     const pc_resolved *r = &cfg->res[i];
     fprintf(out, "%s = %s", r->path, r->text);
-    if (isfinite(r->si) && r->unit[0] && strcmp(r->unit, "1") != 0) fprintf(out, "  (= %.9g %s)", r->si, r->unit);
-    else if (!isfinite(r->si) && r->unit[0] && cfg->units) print_si_list(cfg, r, out);
+    if (isfinite(r->si) && r->unit[0] && strcmp(r->unit, "1") != 0)
+      fprintf(out, "  (= %.9g %s)", r->si, r->unit);
+    else if (!isfinite(r->si) && r->unit[0] && cfg->units)
+      print_si_list(cfg, r, out);
     if (r->is_default) fprintf(out, "  [default]");
     fputc('\n', out);
   }
@@ -1587,15 +1649,20 @@ void pc_cfg_print_resolved(const pc_cfg *cfg, FILE *out)
 
 /* ------------------------------------------------------------- accessors */
 
-const pc_node *pc_cfg_root(const pc_cfg *cfg) { return cfg ? cfg->root : NULL; }
+const pc_node *pc_cfg_root(const pc_cfg *cfg)
+{
+  return cfg ? cfg->root : NULL;
+}
 
 /* Accessors hand out const nodes, but the tree is the cfg's own: marking what a
  * module consumed is bookkeeping of the cfg, hence the casts. */
 static void mark_returned(pc_node *nd)
 {
   if (!nd) return;
-  if (nd->type == PC_NODE_SCALAR) mark_used(nd);
-  else nd->touched = 1;
+  if (nd->type == PC_NODE_SCALAR)
+    mark_used(nd);
+  else
+    nd->touched = 1;
 }
 
 const pc_node *pc_cfg_get(pc_cfg *cfg, const pc_node *from, const char *path)
@@ -1627,9 +1694,18 @@ const pc_node *pc_cfg_get(pc_cfg *cfg, const pc_node *from, const char *path)
   return cur;
 }
 
-pc_node_type pc_node_kind(const pc_node *n) { return n ? n->type : PC_NODE_SCALAR; }
-const char *pc_node_scalar(const pc_node *n) { return n && n->type == PC_NODE_SCALAR ? n->text : NULL; }
-int pc_node_len(const pc_node *n) { return n && n->type != PC_NODE_SCALAR ? n->n : 0; }
+pc_node_type pc_node_kind(const pc_node *n)
+{
+  return n ? n->type : PC_NODE_SCALAR;
+}
+const char *pc_node_scalar(const pc_node *n)
+{
+  return n && n->type == PC_NODE_SCALAR ? n->text : NULL;
+}
+int pc_node_len(const pc_node *n)
+{
+  return n && n->type != PC_NODE_SCALAR ? n->n : 0;
+}
 const pc_node *pc_node_item(const pc_node *n, int i)
 {
   if (!n || i < 0 || i >= n->n) return NULL;
@@ -1642,8 +1718,14 @@ const char *pc_node_key(const pc_node *n, int i)
   if (!n || n->type != PC_NODE_MAP || i < 0 || i >= n->n) return NULL;
   return n->keys[i]->text;
 }
-int pc_node_line(const pc_node *n) { return n ? n->line : 0; }
-int pc_node_col(const pc_node *n) { return n ? n->col : 0; }
+int pc_node_line(const pc_node *n)
+{
+  return n ? n->line : 0;
+}
+int pc_node_col(const pc_node *n)
+{
+  return n ? n->col : 0;
+}
 void pc_node_mark_used(pc_cfg *cfg, const pc_node *n)
 {
   (void)cfg;
@@ -1664,7 +1746,8 @@ static void sb_put(sbuf *b, const char *s, size_t n)
   if (b->nomem) return;
   if (b->len + n + 1 > b->cap) {
     size_t nc = b->cap ? b->cap : 256;
-    while (b->len + n + 1 > nc) nc *= 2;
+    while (b->len + n + 1 > nc)
+      nc *= 2;
     char *nb = pc_realloc(b->ctx, b->buf, b->cap, nc);
     if (!nb) {
       b->nomem = 1;
@@ -1678,11 +1761,15 @@ static void sb_put(sbuf *b, const char *s, size_t n)
   b->buf[b->len] = '\0';
 }
 
-static void sb_str(sbuf *b, const char *s) { sb_put(b, s, strlen(s)); }
+static void sb_str(sbuf *b, const char *s)
+{
+  sb_put(b, s, strlen(s));
+}
 
 static void sb_indent(sbuf *b, int n)
 {
-  for (int i = 0; i < n; i++) sb_put(b, " ", 1);
+  for (int i = 0; i < n; i++)
+    sb_put(b, " ", 1);
 }
 
 /* Can the text be written as a plain scalar and read back as the same string? */
@@ -1799,7 +1886,8 @@ char *pc_cfg_to_yaml(const pc_cfg *cfg)
 {
   sbuf b = {cfg->ctx, NULL, 0, 0, 0};
   const pc_node *r = cfg->root;
-  if (r->type == PC_NODE_MAP && r->n == 0) sb_str(&b, "{}\n");
+  if (r->type == PC_NODE_MAP && r->n == 0)
+    sb_str(&b, "{}\n");
   else if (r->type == PC_NODE_SCALAR) {
     emit_scalar(&b, r, 0);
     sb_put(&b, "\n", 1);

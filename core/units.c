@@ -18,8 +18,8 @@
 static pthread_mutex_t ut_lock = PTHREAD_MUTEX_INITIALIZER;
 
 struct pc_units {
-  pc_ctx *ctx;     /* owner, for the final pc_free (borrowed; must outlive u) */
-  ut_system *sys;  /* the loaded database plus propcond's additions */
+  pc_ctx *ctx;    /* owner, for the final pc_free (borrowed; must outlive u) */
+  ut_system *sys; /* the loaded database plus propcond's additions */
 };
 
 /* Unit families, used both to say what a key expects and to name what a wrong
@@ -37,14 +37,12 @@ static const family families[] = {
     {"s", "", "a time", "time (e.g. s, min, h, day, year)", "'30 min' or '20 year'"},
     {"m/s", "m*s^-1", "a speed", "speed (e.g. m/s, mm/s, ft/s)", "'0.1 m/s'"},
     {"m/s^2", "m*s^-2|m/s2", "an acceleration", "acceleration (e.g. m/s^2)", "'9.81 m/s^2'"},
-    {"kg/m^3", "kg*m^-3", "a density", "density (e.g. kg/m^3, g/cm^3)",
-     "'1200 kg/m^3' or '2.65 g/cm^3'"},
+    {"kg/m^3", "kg*m^-3", "a density", "density (e.g. kg/m^3, g/cm^3)", "'1200 kg/m^3' or '2.65 g/cm^3'"},
     {"1/K", "K^-1", "a thermal expansion coefficient", "per-temperature (e.g. 1/K)", "'6e-6 1/K'"},
     {"J/mol", "", "a molar energy", "molar energy (e.g. J/mol, kJ/mol)", "'80 kJ/mol'"},
-    {"W/m/K", "W/(m*K)|W/(m K)|W/m*K^-1", "a thermal conductivity",
-     "thermal conductivity (e.g. W/m/K)", "'2.5 W/m/K'"},
-    {"m^3/s", "m3/s", "a volumetric flow rate", "flow rate (e.g. m^3/s, L/s, gpm)",
-     "'10 L/s' or '150 gpm'"},
+    {"W/m/K", "W/(m*K)|W/(m K)|W/m*K^-1", "a thermal conductivity", "thermal conductivity (e.g. W/m/K)",
+     "'2.5 W/m/K'"},
+    {"m^3/s", "m3/s", "a volumetric flow rate", "flow rate (e.g. m^3/s, L/s, gpm)", "'10 L/s' or '150 gpm'"},
     {"m^2", "m2", "an area or a permeability", "area or permeability (e.g. m^2, darcy, md)",
      "'1e-12 m^2' or '500 darcy'"},
     {"m^3", "m3", "a volume (or a conductivity, md*ft)", "volume or conductivity (e.g. m^3, L, md*ft)",
@@ -70,11 +68,13 @@ static int same_spelling(const char *a, const char *b, size_t blen)
   size_t j = 0;
   for (; *a; a++) {
     if (*a == ' ') continue;
-    while (j < blen && b[j] == ' ') j++;
+    while (j < blen && b[j] == ' ')
+      j++;
     if (j >= blen || b[j] != *a) return 0;
     j++;
   }
-  while (j < blen && b[j] == ' ') j++;
+  while (j < blen && b[j] == ' ')
+    j++;
   return j == blen;
 }
 
@@ -126,12 +126,21 @@ static int define_unit(ut_system *sys, const char *sym, int is_name, const char 
  * (3.785411784 L exactly; UDUNITS rounds it to 3.785412 L) per minute. */
 static int add_units(ut_system *sys)
 {
-  static const struct { const char *sym; int is_name; const char *def; } extra[] = {
-      {"year", 1, "31557600 s"},          {"years", 1, "31557600 s"},
-      {"yr", 0, "31557600 s"},            {"darcies", 1, "9.869233e-13 m2"},
-      {"md", 0, "9.869233e-16 m2"},       {"mD", 0, "9.869233e-16 m2"},
-      {"D", 0, "9.869233e-13 m2"},        {"gpm", 0, "6.30901964e-05 m3/s"},
-      {"US_gallon", 1, "3.785411784e-3 m3"}, {"cP", 0, "0.001 Pa s"},
+  static const struct {
+    const char *sym;
+    int is_name;
+    const char *def;
+  } extra[] = {
+      {"year", 1, "31557600 s"},
+      {"years", 1, "31557600 s"},
+      {"yr", 0, "31557600 s"},
+      {"darcies", 1, "9.869233e-13 m2"},
+      {"md", 0, "9.869233e-16 m2"},
+      {"mD", 0, "9.869233e-16 m2"},
+      {"D", 0, "9.869233e-13 m2"},
+      {"gpm", 0, "6.30901964e-05 m3/s"},
+      {"US_gallon", 1, "3.785411784e-3 m3"},
+      {"cP", 0, "0.001 Pa s"},
   };
   for (size_t i = 0; i < sizeof extra / sizeof extra[0]; i++)
     if (define_unit(sys, extra[i].sym, extra[i].is_name, extra[i].def) != 0) return -1;
@@ -210,8 +219,7 @@ static int same_dimension(ut_system *sys, const ut_unit *a, const ut_unit *b)
 
 /* Convert `value` from `from` to `to` with the lock held. Returns 0 ok, 1 unknown
  * `from`, 2 unknown `to`, 3 not convertible. */
-static int convert_locked(ut_system *sys, double value, const char *from, const char *to,
-                          double *out)
+static int convert_locked(ut_system *sys, double value, const char *from, const char *to, double *out)
 {
   ut_unit *uf = parse_unit(sys, from);
   if (!uf) return 1;
@@ -249,7 +257,10 @@ static const family *family_of_given(ut_system *sys, const char *unit)
   return found;
 }
 
-static int is_dimensionless(const char *si) { return !si || !*si || strcmp(si, "1") == 0; }
+static int is_dimensionless(const char *si)
+{
+  return !si || !*si || strcmp(si, "1") == 0;
+}
 
 /* "expected a pressure, e.g. '35 MPa' or '5000 psi'" for messages. */
 static void expected_text(const char *si, char *buf, size_t n)
@@ -268,15 +279,18 @@ static const char *scan_number(const char *s)
   const char *p = s;
   if (*p == '+' || *p == '-') p++;
   const char *digits = p;
-  while (isdigit((unsigned char)*p)) p++;
+  while (isdigit((unsigned char)*p))
+    p++;
   if (*p == '.') p++;
-  while (isdigit((unsigned char)*p)) p++;
+  while (isdigit((unsigned char)*p))
+    p++;
   if (p == digits || (p == digits + 1 && *digits == '.')) return s;
   if (*p == 'e' || *p == 'E') {
     const char *q = p + 1;
     if (*q == '+' || *q == '-') q++;
     if (isdigit((unsigned char)*q)) {
-      while (isdigit((unsigned char)*q)) q++;
+      while (isdigit((unsigned char)*q))
+        q++;
       p = q;
     }
   }
@@ -288,7 +302,8 @@ pc_status pc_units_parse(pc_units *u, pc_ctx *ctx, const char *text, const char 
   char want[160];
   expected_text(si, want, sizeof want);
   const char *s = text ? text : "";
-  while (isspace((unsigned char)*s)) s++;
+  while (isspace((unsigned char)*s))
+    s++;
   if (!*s) {
     if (is_dimensionless(si)) return pc_raise(ctx, PC_ERR_UNITS, "empty value; expected a number");
     return pc_raise(ctx, PC_ERR_UNITS, "empty value; %s", want);
@@ -308,7 +323,8 @@ pc_status pc_units_parse(pc_units *u, pc_ctx *ctx, const char *text, const char 
     return pc_raise(ctx, PC_ERR_UNITS, "number out of range in '%s' (overflows a double)", s);
   if (!isfinite(x)) return pc_raise(ctx, PC_ERR_UNITS, "'%s' is not a finite number", s);
   const char *unit = end;
-  while (isspace((unsigned char)*unit)) unit++;
+  while (isspace((unsigned char)*unit))
+    unit++;
   if (!*unit) {
     if (is_dimensionless(si)) {
       *value = x;
@@ -316,8 +332,7 @@ pc_status pc_units_parse(pc_units *u, pc_ctx *ctx, const char *text, const char 
     }
     return pc_raise(ctx, PC_ERR_UNITS, "bare number '%s' has no unit; %s", s, want);
   }
-  if (is_dimensionless(si))
-    return pc_raise(ctx, PC_ERR_UNITS, "'%s' has a unit; expected a plain number", s);
+  if (is_dimensionless(si)) return pc_raise(ctx, PC_ERR_UNITS, "'%s' has a unit; expected a plain number", s);
 
   double y = 0.0;
   pthread_mutex_lock(&ut_lock);
@@ -332,8 +347,7 @@ pc_status pc_units_parse(pc_units *u, pc_ctx *ctx, const char *text, const char 
   case 2:
     return pc_raise(ctx, PC_ERR_UNITS, "internal: unknown SI unit '%s'", si);
   default:
-    if (given)
-      return pc_raise(ctx, PC_ERR_UNITS, "'%s' is %s (unit '%s'); %s", s, given->noun, unit, want);
+    if (given) return pc_raise(ctx, PC_ERR_UNITS, "'%s' is %s (unit '%s'); %s", s, given->noun, unit, want);
     return pc_raise(ctx, PC_ERR_UNITS, "unit '%s' in '%s' is not %s; %s", unit, s,
                     find_family(si) ? find_family(si)->noun : si, want);
   }

@@ -9,14 +9,16 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+/* clang-format off */
 /* pc-test-cases: good_file load_file one_error_each all_together syntax_errors top_level prefix_resolve set_overrides set_errors clone to_yaml_round_trip accessors alloc_failures */
+/* clang-format on */
 
 #define PSI 6894.757293168361
 
 typedef struct {
   double diameter; /* m */
   long count;
-  double density;  /* kg/m^3 */
+  double density; /* kg/m^3 */
   double void_ratio;
   int breakage;
   int mode;
@@ -27,33 +29,41 @@ typedef struct {
 } tparams;
 
 static const pc_key tkeys[] = {
-    {"particles.diameter", PC_KEY_QUANTITY, "m", 1e-5, 0.01, NULL, offsetof(tparams, diameter), NULL, "particle diameter"},
-    {"particles.count", PC_KEY_INT, NULL, 1, 1e6, "455", offsetof(tparams, count), NULL, "number of particles"},
-    {"particles.density", PC_KEY_QUANTITY, "kg/m^3", 100, 2e4, "1200 kg/m^3", offsetof(tparams, density), NULL, "grain density"},
-    {"pack.void_ratio", PC_KEY_REAL, NULL, 0.3, 2.0, NULL, offsetof(tparams, void_ratio), NULL, "initial void ratio"},
-    {"breakage.enabled", PC_KEY_BOOL, NULL, 1, 0, "true", offsetof(tparams, breakage), NULL, "particles can break"},
-    {"breakage.strength_mode", PC_KEY_ENUM, NULL, 1, 0, "deterministic", offsetof(tparams, mode), "deterministic|weibull", "strength per size or drawn"},
+    {"particles.diameter", PC_KEY_QUANTITY, "m", 1e-5, 0.01, NULL, offsetof(tparams, diameter), NULL,
+     "particle diameter"},
+    {"particles.count", PC_KEY_INT, NULL, 1, 1e6, "455", offsetof(tparams, count), NULL,
+     "number of particles"},
+    {"particles.density", PC_KEY_QUANTITY, "kg/m^3", 100, 2e4, "1200 kg/m^3", offsetof(tparams, density),
+     NULL, "grain density"},
+    {"pack.void_ratio", PC_KEY_REAL, NULL, 0.3, 2.0, NULL, offsetof(tparams, void_ratio), NULL,
+     "initial void ratio"},
+    {"breakage.enabled", PC_KEY_BOOL, NULL, 1, 0, "true", offsetof(tparams, breakage), NULL,
+     "particles can break"},
+    {"breakage.strength_mode", PC_KEY_ENUM, NULL, 1, 0, "deterministic", offsetof(tparams, mode),
+     "deterministic|weibull", "strength per size or drawn"},
     {"name", PC_KEY_STRING, NULL, 1, 0, "unnamed", offsetof(tparams, name), NULL, "label"},
-    {"loading.stresses", PC_KEY_QUANTITY_LIST, "Pa", 0, 1e9, "[5 MPa, 35 MPa]", offsetof(tparams, stresses), NULL, "record stresses"},
-    {"loading.weights", PC_KEY_REAL_LIST, NULL, 0, 1, "[0.25, 0.75]", offsetof(tparams, weights), NULL, "weights"},
-    {"temperature", PC_KEY_QUANTITY, "K", 250, 700, "20 degC", offsetof(tparams, temperature), NULL, "temperature"},
+    {"loading.stresses", PC_KEY_QUANTITY_LIST, "Pa", 0, 1e9, "[5 MPa, 35 MPa]", offsetof(tparams, stresses),
+     NULL, "record stresses"},
+    {"loading.weights", PC_KEY_REAL_LIST, NULL, 0, 1, "[0.25, 0.75]", offsetof(tparams, weights), NULL,
+     "weights"},
+    {"temperature", PC_KEY_QUANTITY, "K", 250, 700, "20 degC", offsetof(tparams, temperature), NULL,
+     "temperature"},
 };
 static const pc_schema tschema = {"test", tkeys, sizeof tkeys / sizeof tkeys[0]};
 
-static const char *good_text =
-    "kind: test\n"
-    "name: \"reference pack\"\n"
-    "particles:\n"
-    "  diameter: 0.7 mm\n"
-    "  count: 455\n"
-    "pack:\n"
-    "  void_ratio: 0.9\n"
-    "breakage:\n"
-    "  enabled: false\n"
-    "  strength_mode: weibull\n"
-    "loading:\n"
-    "  stresses: [5 MPa, 5000 psi, 70 MPa]\n"
-    "temperature: 225 degC  # FORGE reservoir\n";
+static const char *good_text = "kind: test\n"
+                               "name: \"reference pack\"\n"
+                               "particles:\n"
+                               "  diameter: 0.7 mm\n"
+                               "  count: 455\n"
+                               "pack:\n"
+                               "  void_ratio: 0.9\n"
+                               "breakage:\n"
+                               "  enabled: false\n"
+                               "  strength_mode: weibull\n"
+                               "loading:\n"
+                               "  stresses: [5 MPa, 5000 psi, 70 MPa]\n"
+                               "temperature: 225 degC  # FORGE reservoir\n";
 
 static pc_units *units_or_die(pc_ctx *ctx)
 {
@@ -81,7 +91,8 @@ static pc_cfg *run(pc_ctx *ctx, pc_units *u, const char *text, tparams *p, pc_st
 
 static void dump(const pc_cfg *cfg)
 {
-  for (int i = 0; i < pc_cfg_ndiag(cfg); i++) fprintf(stderr, "    diag: %s\n", pc_cfg_diag(cfg, i));
+  for (int i = 0; i < pc_cfg_ndiag(cfg); i++)
+    fprintf(stderr, "    diag: %s\n", pc_cfg_diag(cfg, i));
 }
 
 static int good_file(void)
@@ -120,7 +131,8 @@ static int good_file(void)
     }
     if (strcmp(r->path, "particles.diameter") == 0) {
       seen_diam = 1;
-      CHECK(!r->is_default && strcmp(r->text, "0.7 mm") == 0 && strcmp(r->unit, "m") == 0, "diameter '%s'", r->text);
+      CHECK(!r->is_default && strcmp(r->text, "0.7 mm") == 0 && strcmp(r->unit, "m") == 0, "diameter '%s'",
+            r->text);
       CHECK_REL(r->si, 0.7e-3, 1e-15);
     }
   }
@@ -133,9 +145,12 @@ static int good_file(void)
   buf[n] = '\0';
   fclose(f);
   CHECK(strstr(buf, "particles.diameter = 0.7 mm  (= 0.0007 m)") != NULL, "printed:\n%s", buf);
-  CHECK(strstr(buf, "particles.density = 1200 kg/m^3  (= 1200 kg/m^3)  [default]") != NULL, "printed:\n%s", buf);
-  CHECK(strstr(buf, "loading.stresses = [5 MPa, 5000 psi, 70 MPa]  (= [5000000, 34473786.5, 70000000] Pa)\n") != NULL,
-        "printed:\n%s", buf);
+  CHECK(strstr(buf, "particles.density = 1200 kg/m^3  (= 1200 kg/m^3)  [default]") != NULL, "printed:\n%s",
+        buf);
+  CHECK(
+      strstr(buf, "loading.stresses = [5 MPa, 5000 psi, 70 MPa]  (= [5000000, 34473786.5, 70000000] Pa)\n") !=
+          NULL,
+      "printed:\n%s", buf);
   CHECK(strstr(buf, "loading.weights = [0.25, 0.75]  [default]\n") != NULL, "printed:\n%s", buf);
   pc_cfg_destroy(&cfg);
   CHECK(cfg == NULL, "destroy clears");
@@ -166,11 +181,13 @@ static int load_file(void)
   CHECK(pc_cfg_ndiag(cfg) == 1, "one diag");
   char want[256];
   snprintf(want, sizeof want, "%s:14:1: key 'particles_extra': unknown key", path);
-  CHECK(pc_cfg_ndiag(cfg) == 1 && strncmp(pc_cfg_diag(cfg, 0), want, strlen(want)) == 0, "got '%s'", pc_cfg_diag(cfg, 0));
+  CHECK(pc_cfg_ndiag(cfg) == 1 && strncmp(pc_cfg_diag(cfg, 0), want, strlen(want)) == 0, "got '%s'",
+        pc_cfg_diag(cfg, 0));
   CHECK(ctx.status == PC_ERR_CONFIG && strstr(ctx.msg, "particles_extra"), "raised '%s'", ctx.msg);
   pc_cfg_destroy(&cfg);
   unlink(path);
-  CHECK(pc_cfg_load(&ctx, u, "/nonexistent/dir/x.yaml", &cfg) == PC_ERR_IO && cfg == NULL, "unreadable -> IO");
+  CHECK(pc_cfg_load(&ctx, u, "/nonexistent/dir/x.yaml", &cfg) == PC_ERR_IO && cfg == NULL,
+        "unreadable -> IO");
   CHECK(strstr(ctx.msg, "/nonexistent/dir/x.yaml") != NULL, "%s", ctx.msg);
   pc_units_destroy(&u);
   return PC_TEST_RESULT;
@@ -190,8 +207,8 @@ static int expect_one(pc_units *u, const char *text, const char *pos, const char
   else
     snprintf(head, sizeof head, "t.yaml:%s: ", pos);
   int ok = cfg && s == PC_ERR_CONFIG && pc_cfg_ndiag(cfg) == 1 &&
-           strncmp(pc_cfg_diag(cfg, 0), head, strlen(head)) == 0 && strstr(pc_cfg_diag(cfg, 0), want) != NULL &&
-           !strchr(pc_cfg_diag(cfg, 0), '\n');
+           strncmp(pc_cfg_diag(cfg, 0), head, strlen(head)) == 0 &&
+           strstr(pc_cfg_diag(cfg, 0), want) != NULL && !strchr(pc_cfg_diag(cfg, 0), '\n');
   if (!ok) {
     fprintf(stderr, "  wanted one diag '%s...%s', status %s:\n", head, want, pc_status_name(s));
     dump(cfg);
@@ -228,46 +245,88 @@ static int one_error_each(void)
   pc_ctx_init(&ctx);
   pc_units *u = units_or_die(&ctx);
   /* Line 4 is "  diameter: 0.7 mm": the value starts at column 13. */
-  CHECK(expect_one(u, with_line(4, "  diameter: 0.7 kg"), "4:13", "particles.diameter", "is a mass"), "unit family");
-  CHECK(expect_one(u, with_line(4, "  diameter: 0.7 kg"), "4:13", "particles.diameter", "expected a length"), "unit family");
-  CHECK(expect_one(u, with_line(4, "  diameter: 0.7"), "4:13", "particles.diameter", "bare number '0.7' has no unit; expected a length"), "bare");
+  CHECK(expect_one(u, with_line(4, "  diameter: 0.7 kg"), "4:13", "particles.diameter", "is a mass"),
+        "unit family");
+  CHECK(expect_one(u, with_line(4, "  diameter: 0.7 kg"), "4:13", "particles.diameter", "expected a length"),
+        "unit family");
+  CHECK(expect_one(u, with_line(4, "  diameter: 0.7"), "4:13", "particles.diameter",
+                   "bare number '0.7' has no unit; expected a length"),
+        "bare");
   CHECK(expect_one(u, with_line(4, "  diameter: -0.7 mm"), "4:13", "particles.diameter",
-                   "-0.7 mm (= -0.0007 m) is out of range (allowed: [1e-05, 0.01] m)"), "negative");
-  CHECK(expect_one(u, with_line(4, "  diameter: [0.7 mm, 0.8 mm]"), "4:13", "particles.diameter", "got a list"), "list for scalar");
+                   "-0.7 mm (= -0.0007 m) is out of range (allowed: [1e-05, 0.01] m)"),
+        "negative");
+  CHECK(
+      expect_one(u, with_line(4, "  diameter: [0.7 mm, 0.8 mm]"), "4:13", "particles.diameter", "got a list"),
+      "list for scalar");
   CHECK(expect_one(u, with_line(4, "  diameter:"), "4:12", "particles.diameter", "no value given"), "null");
-  CHECK(expect_one(u, with_line(4, "  diameter: big"), "4:13", "particles.diameter", "does not start with a number"), "garbage");
+  CHECK(expect_one(u, with_line(4, "  diameter: big"), "4:13", "particles.diameter",
+                   "does not start with a number"),
+        "garbage");
   /* Misspelt required key: one message at the misspelling, not a "missing" too. */
-  CHECK(expect_one(u, with_line(4, "  diamter: 0.7 mm"), "4:3", "particles.diamter", "unknown key; did you mean 'diameter'?"), "misspelt required");
+  CHECK(expect_one(u, with_line(4, "  diamter: 0.7 mm"), "4:3", "particles.diamter",
+                   "unknown key; did you mean 'diameter'?"),
+        "misspelt required");
   /* Misspelt key with a default: caught by check_unknown, with the section's keys. */
-  CHECK(expect_one(u, with_line(5, "  cuont: 455"), "5:3", "particles.cuont", "did you mean 'count'? (allowed: diameter, count, density)"), "misspelt default");
-  CHECK(expect_one(u, with_line(5, "  colour: red"), "5:3", "particles.colour", "unknown key (allowed: diameter, count, density)"), "unknown");
-  CHECK(expect_one(u, with_line(5, "  count: 455.5"), "5:10", "particles.count", "not a whole number"), "non-integer");
-  CHECK(expect_one(u, with_line(5, "  count: many"), "5:10", "particles.count", "expected an integer, got 'many'"), "not an int");
-  CHECK(expect_one(u, with_line(5, "  count: 0"), "5:10", "particles.count", "0 is out of range (allowed: [1, 1000000])"), "int range");
-  CHECK(expect_one(u, with_line(5, "  diameter: 0.8 mm"), "5:3", "particles.diameter", "duplicate key (first given at line 4, column 3)"), "duplicate");
-  CHECK(expect_one(u, with_line(7, "  void_ratio: 2.5"), "7:15", "pack.void_ratio", "2.5 is out of range (allowed: [0.3, 2])"), "real range");
-  CHECK(expect_one(u, with_line(7, "  void_ratio: 0.9 mm"), "7:15", "pack.void_ratio", "expected a plain number"), "unit on real");
-  CHECK(expect_one(u, with_line(7, "  void_ratio: .nan"), "7:15", "pack.void_ratio", "expected a plain number"), "nan real");
+  CHECK(expect_one(u, with_line(5, "  cuont: 455"), "5:3", "particles.cuont",
+                   "did you mean 'count'? (allowed: diameter, count, density)"),
+        "misspelt default");
+  CHECK(expect_one(u, with_line(5, "  colour: red"), "5:3", "particles.colour",
+                   "unknown key (allowed: diameter, count, density)"),
+        "unknown");
+  CHECK(expect_one(u, with_line(5, "  count: 455.5"), "5:10", "particles.count", "not a whole number"),
+        "non-integer");
+  CHECK(expect_one(u, with_line(5, "  count: many"), "5:10", "particles.count",
+                   "expected an integer, got 'many'"),
+        "not an int");
+  CHECK(expect_one(u, with_line(5, "  count: 0"), "5:10", "particles.count",
+                   "0 is out of range (allowed: [1, 1000000])"),
+        "int range");
+  CHECK(expect_one(u, with_line(5, "  diameter: 0.8 mm"), "5:3", "particles.diameter",
+                   "duplicate key (first given at line 4, column 3)"),
+        "duplicate");
+  CHECK(expect_one(u, with_line(7, "  void_ratio: 2.5"), "7:15", "pack.void_ratio",
+                   "2.5 is out of range (allowed: [0.3, 2])"),
+        "real range");
+  CHECK(expect_one(u, with_line(7, "  void_ratio: 0.9 mm"), "7:15", "pack.void_ratio",
+                   "expected a plain number"),
+        "unit on real");
+  CHECK(
+      expect_one(u, with_line(7, "  void_ratio: .nan"), "7:15", "pack.void_ratio", "expected a plain number"),
+      "nan real");
   /* Missing required key: at its parent map (line 7 is the only key of pack). */
-  CHECK(expect_one(u, with_line(7, NULL), "6:6", "pack.void_ratio", "required key is missing; expected a number: initial void ratio"),
+  CHECK(expect_one(u, with_line(7, NULL), "6:6", "pack.void_ratio",
+                   "required key is missing; expected a number: initial void ratio"),
         "missing in an empty section");
-  CHECK(expect_one(u, with_line(9, "  enabled: maybe"), "9:12", "breakage.enabled", "expected true or false, got 'maybe' (allowed: true, false)"), "bool");
+  CHECK(expect_one(u, with_line(9, "  enabled: maybe"), "9:12", "breakage.enabled",
+                   "expected true or false, got 'maybe' (allowed: true, false)"),
+        "bool");
   CHECK(expect_one(u, with_line(10, "  strength_mode: weibul"), "10:18", "breakage.strength_mode",
-                   "did you mean 'weibull'? (allowed: deterministic, weibull)"), "enum hint");
+                   "did you mean 'weibull'? (allowed: deterministic, weibull)"),
+        "enum hint");
   CHECK(expect_one(u, with_line(10, "  strength_mode: random"), "10:18", "breakage.strength_mode",
-                   "'random' is not a valid choice (allowed: deterministic, weibull)"), "enum");
-  CHECK(expect_one(u, with_line(12, "  stresses: [5 MPa, 5 kg]"), "12:21", "loading.stresses", "item 2 of 2: '5 kg' is a mass"), "list item");
-  CHECK(expect_one(u, with_line(12, "  stresses: {a: 1}"), "12:13", "loading.stresses", "got a map"), "map for list");
-  CHECK(expect_one(u, with_line(13, "temperature: 900 degC"), "13:14", "temperature", "900 degC (= 1173.15 K) is out of range (allowed: [250, 700] K)"), "temperature range");
+                   "'random' is not a valid choice (allowed: deterministic, weibull)"),
+        "enum");
+  CHECK(expect_one(u, with_line(12, "  stresses: [5 MPa, 5 kg]"), "12:21", "loading.stresses",
+                   "item 2 of 2: '5 kg' is a mass"),
+        "list item");
+  CHECK(expect_one(u, with_line(12, "  stresses: {a: 1}"), "12:13", "loading.stresses", "got a map"),
+        "map for list");
+  CHECK(expect_one(u, with_line(13, "temperature: 900 degC"), "13:14", "temperature",
+                   "900 degC (= 1173.15 K) is out of range (allowed: [250, 700] K)"),
+        "temperature range");
   /* A section that is not a map: one message, not one per key. */
-  CHECK(expect_one(u, "kind: test\nparticles:\n  diameter: 0.7 mm\npack: 3\n", "4:7", "pack", "expected a map of keys"),
+  CHECK(expect_one(u, "kind: test\nparticles:\n  diameter: 0.7 mm\npack: 3\n", "4:7", "pack",
+                   "expected a map of keys"),
         "scalar section");
   /* A misspelt section: one message. */
-  CHECK(expect_one(u, with_line(3, "particle:"), "3:1", "particle", "did you mean 'particles'?"), "misspelt section");
+  CHECK(expect_one(u, with_line(3, "particle:"), "3:1", "particle", "did you mean 'particles'?"),
+        "misspelt section");
   /* A close sibling that is itself a key of the schema is not a misspelling:
    * 'temperature' is missing (required here), 'temperatures' is a real key. */
   {
-    typedef struct { double t, ts; } tt;
+    typedef struct {
+      double t, ts;
+    } tt;
     static const pc_key k2[] = {
         {"temperature", PC_KEY_QUANTITY, "K", 1, 0, NULL, offsetof(tt, t), NULL, "t"},
         {"temperatures", PC_KEY_QUANTITY, "K", 1, 0, NULL, offsetof(tt, ts), NULL, "ts"},
@@ -277,13 +336,17 @@ static int one_error_each(void)
     tt v;
     CHECK(pc_cfg_load_string(&ctx, u, "t.yaml", "kind: test\ntemperatures: 300 K\n", &c2) == PC_OK, "load");
     CHECK(pc_cfg_resolve(c2, &s2, "", &v) == PC_ERR_CONFIG && pc_cfg_ndiag(c2) == 1, "one diag");
-    CHECK(strstr(pc_cfg_diag(c2, 0), "t.yaml:1:1: key 'temperature': required key is missing") != NULL, "%s", pc_cfg_diag(c2, 0));
+    CHECK(strstr(pc_cfg_diag(c2, 0), "t.yaml:1:1: key 'temperature': required key is missing") != NULL, "%s",
+          pc_cfg_diag(c2, 0));
     pc_cfg_destroy(&c2);
   }
   char longlist[2048] = "  stresses: [";
-  for (int i = 0; i < 65; i++) strcat(longlist, i ? ", 1 MPa" : "1 MPa");
+  for (int i = 0; i < 65; i++)
+    strcat(longlist, i ? ", 1 MPa" : "1 MPa");
   strcat(longlist, "]");
-  CHECK(expect_one(u, with_line(12, longlist), "12:13", "loading.stresses", "the list has 65 items (allowed: at most 64)"), "long list");
+  CHECK(expect_one(u, with_line(12, longlist), "12:13", "loading.stresses",
+                   "the list has 65 items (allowed: at most 64)"),
+        "long list");
   pc_units_destroy(&u);
   return PC_TEST_RESULT;
 }
@@ -314,7 +377,8 @@ static int all_together(void)
   int nw = (int)(sizeof want / sizeof want[0]);
   CHECK(pc_cfg_ndiag(cfg) == nw, "%d diagnostics", pc_cfg_ndiag(cfg));
   for (int i = 0; i < nw && i < pc_cfg_ndiag(cfg); i++)
-    CHECK(strncmp(pc_cfg_diag(cfg, i), want[i], strlen(want[i])) == 0, "diag %d: '%s'", i, pc_cfg_diag(cfg, i));
+    CHECK(strncmp(pc_cfg_diag(cfg, i), want[i], strlen(want[i])) == 0, "diag %d: '%s'", i,
+          pc_cfg_diag(cfg, i));
   FILE *f = tmpfile();
   pc_cfg_print_diags(cfg, f);
   long size = ftell(f);
@@ -331,21 +395,28 @@ static int syntax_errors(void)
   pc_ctx_init(&ctx);
   pc_units *u = units_or_die(&ctx);
   /* Tab indentation. */
-  CHECK(expect_one(u, "kind: test\nparticles:\n\tdiameter: 0.7 mm\n", "3:1", NULL, "a tab: YAML indents with spaces only"), "tab");
+  CHECK(expect_one(u, "kind: test\nparticles:\n\tdiameter: 0.7 mm\n", "3:1", NULL,
+                   "a tab: YAML indents with spaces only"),
+        "tab");
   /* Unclosed flow list: libyaml's problem position, with the key being read. */
-  CHECK(expect_one(u, "kind: test\nloading:\n  stresses: [5 MPa, 35 MPa\ntemperature: 20 degC\n", "4:12", "loading.stresses",
-                   "YAML syntax error"), "unclosed list");
+  CHECK(expect_one(u, "kind: test\nloading:\n  stresses: [5 MPa, 35 MPa\ntemperature: 20 degC\n", "4:12",
+                   "loading.stresses", "YAML syntax error"),
+        "unclosed list");
   CHECK(expect_one(u, "kind: test\nparticles:\n  diameter: 0.7 mm\n count: 5\n", "4:2", NULL,
-                   "YAML syntax error: did not find expected key"), "bad indentation");
+                   "YAML syntax error: did not find expected key"),
+        "bad indentation");
   /* Invalid UTF-8 (a Latin-1 byte): the reader's offset becomes line/column. */
   CHECK(expect_one(u, "kind: test\nname: caf\xe9\n", "2:10", NULL, "UTF-8"), "invalid utf-8");
-  CHECK(expect_one(u, "kind: test\n---\nkind: other\n", "2:1", NULL, "more than one YAML document"), "two documents");
+  CHECK(expect_one(u, "kind: test\n---\nkind: other\n", "2:1", NULL, "more than one YAML document"),
+        "two documents");
   CHECK(expect_one(u, "kind: &k test\nname: *k\n", "2:7", NULL, "aliases"), "alias");
   /* After a syntax error, resolve adds nothing more. */
   pc_cfg *cfg = NULL;
-  CHECK(pc_cfg_load_string(&ctx, u, "t.yaml", "kind: [\n", &cfg) == PC_ERR_CONFIG && cfg, "syntax -> CONFIG with cfg");
+  CHECK(pc_cfg_load_string(&ctx, u, "t.yaml", "kind: [\n", &cfg) == PC_ERR_CONFIG && cfg,
+        "syntax -> CONFIG with cfg");
   tparams p;
-  CHECK(pc_cfg_resolve(cfg, &tschema, "", &p) == PC_ERR_CONFIG && pc_cfg_ndiag(cfg) == 1, "%d diags", pc_cfg_ndiag(cfg));
+  CHECK(pc_cfg_resolve(cfg, &tschema, "", &p) == PC_ERR_CONFIG && pc_cfg_ndiag(cfg) == 1, "%d diags",
+        pc_cfg_ndiag(cfg));
   pc_cfg_destroy(&cfg);
   pc_units_destroy(&u);
   return PC_TEST_RESULT;
@@ -361,10 +432,12 @@ static int top_level(void)
   CHECK(expect_one(u, "- kind: test\n- x: 1\n", "1:1", NULL, "the top level is a list"), "list");
   CHECK(expect_one(u, "just words\n", "1:1", NULL, "the top level is a single value"), "scalar");
   pc_cfg *cfg = NULL;
-  CHECK(pc_cfg_load_string(&ctx, u, "t.yaml", "particles:\n  diameter: 1 mm\n", &cfg) == PC_OK, "no kind loads");
+  CHECK(pc_cfg_load_string(&ctx, u, "t.yaml", "particles:\n  diameter: 1 mm\n", &cfg) == PC_OK,
+        "no kind loads");
   CHECK(pc_cfg_kind(cfg) == NULL, "no kind -> NULL");
   pc_cfg_destroy(&cfg);
-  CHECK(pc_cfg_load_string(&ctx, u, "t.yaml", "kind: [a]\n", &cfg) == PC_OK && pc_cfg_kind(cfg) == NULL, "list kind -> NULL");
+  CHECK(pc_cfg_load_string(&ctx, u, "t.yaml", "kind: [a]\n", &cfg) == PC_OK && pc_cfg_kind(cfg) == NULL,
+        "list kind -> NULL");
   pc_cfg_destroy(&cfg);
   pc_units_destroy(&u);
   return PC_TEST_RESULT;
@@ -396,8 +469,8 @@ static int prefix_one(pc_units *u, const char *text, pc_status want_st, const ch
   else
     ok = ok && pc_cfg_ndiag(cfg) == 0 && fabs(v.d - want_d) < 1e-15 && v.n == 455;
   if (!ok) {
-    fprintf(stderr, "  text:\n%s  status %s, wanted %s '%s'\n", text, pc_status_name(s), pc_status_name(want_st),
-            want_diag ? want_diag : "");
+    fprintf(stderr, "  text:\n%s  status %s, wanted %s '%s'\n", text, pc_status_name(s),
+            pc_status_name(want_st), want_diag ? want_diag : "");
     dump(cfg);
   }
   pc_cfg_destroy(&cfg);
@@ -409,16 +482,22 @@ static int prefix_resolve(void)
   pc_ctx ctx;
   pc_ctx_init(&ctx);
   pc_units *u = units_or_die(&ctx);
-  CHECK(prefix_one(u, "kind: g\nbase:\n  particles:\n    diameter: 0.5 mm\n", PC_OK, NULL, 0.5e-3), "present");
+  CHECK(prefix_one(u, "kind: g\nbase:\n  particles:\n    diameter: 0.5 mm\n", PC_OK, NULL, 0.5e-3),
+        "present");
   CHECK(prefix_one(u, "kind: g\nbase:\n  particle:\n    diameter: 0.5 mm\n", PC_ERR_CONFIG,
-                   "p.yaml:3:3: key 'base.particle': unknown key; did you mean 'particles'?", 0), "misspelt section");
+                   "p.yaml:3:3: key 'base.particle': unknown key; did you mean 'particles'?", 0),
+        "misspelt section");
   CHECK(prefix_one(u, "kind: g\nbase:\n  particles:\n", PC_ERR_CONFIG,
-                   "p.yaml:3:13: key 'base.particles.diameter': required key is missing", 0), "null section");
+                   "p.yaml:3:13: key 'base.particles.diameter': required key is missing", 0),
+        "null section");
   CHECK(prefix_one(u, "kind: g\nbase:\n  other: 1\n", PC_ERR_CONFIG,
-                   "p.yaml:3:3: key 'base.particles.diameter': required key is missing", 0), "absent section");
+                   "p.yaml:3:3: key 'base.particles.diameter': required key is missing", 0),
+        "absent section");
   CHECK(prefix_one(u, "kind: g\nbase:\n  particles: [1, 2]\n", PC_ERR_CONFIG,
-                   "p.yaml:3:14: key 'base.particles': expected a map of keys, got a list", 0), "list section");
-  CHECK(prefix_one(u, "kind: g\nbase: 3\n", PC_ERR_CONFIG, "p.yaml:2:7: key 'base': expected a map of keys, got a single value", 0),
+                   "p.yaml:3:14: key 'base.particles': expected a map of keys, got a list", 0),
+        "list section");
+  CHECK(prefix_one(u, "kind: g\nbase: 3\n", PC_ERR_CONFIG,
+                   "p.yaml:2:7: key 'base': expected a map of keys, got a single value", 0),
         "scalar parent");
   pc_units_destroy(&u);
   return PC_TEST_RESULT;
@@ -431,10 +510,11 @@ static int set_overrides(void)
   pc_units *u = units_or_die(&ctx);
   pc_cfg *cfg = NULL;
   CHECK(pc_cfg_load_string(&ctx, u, "t.yaml", good_text, &cfg) == PC_OK, "load");
-  CHECK(pc_cfg_set(cfg, "particles.diameter=0.0331 in") == PC_OK, "%s", ctx.msg);       /* nested, replaced */
-  CHECK(pc_cfg_set(cfg, "loading.stresses=[1 ksi, 2 ksi]") == PC_OK, "%s", ctx.msg);    /* a list */
-  CHECK(pc_cfg_set(cfg, "particles.density = 2.65 g/cm^3") == PC_OK, "%s", ctx.msg);  /* created */
-  CHECK(pc_cfg_set_value(cfg, "loading.weights", "[0.5, 0.5]") == PC_OK, "%s", ctx.msg); /* created in a section */
+  CHECK(pc_cfg_set(cfg, "particles.diameter=0.0331 in") == PC_OK, "%s", ctx.msg);    /* nested, replaced */
+  CHECK(pc_cfg_set(cfg, "loading.stresses=[1 ksi, 2 ksi]") == PC_OK, "%s", ctx.msg); /* a list */
+  CHECK(pc_cfg_set(cfg, "particles.density = 2.65 g/cm^3") == PC_OK, "%s", ctx.msg); /* created */
+  CHECK(pc_cfg_set_value(cfg, "loading.weights", "[0.5, 0.5]") == PC_OK, "%s",
+        ctx.msg); /* created in a section */
   CHECK(pc_cfg_set(cfg, "kind=test") == PC_OK, "%s", ctx.msg);
   tparams p;
   CHECK(pc_cfg_resolve(cfg, &tschema, "", &p) == PC_OK, "%s", ctx.msg);
@@ -453,10 +533,11 @@ static int set_overrides(void)
   dump(cfg);
   CHECK(pc_cfg_ndiag(cfg) == 2, "%d diags", pc_cfg_ndiag(cfg));
   if (pc_cfg_ndiag(cfg) == 2) {
-    CHECK(strncmp(pc_cfg_diag(cfg, 0), "--set particles.diameter: key 'particles.diameter': '3 kg' is a mass", 60) == 0,
+    CHECK(strncmp(pc_cfg_diag(cfg, 0), "--set particles.diameter: key 'particles.diameter': '3 kg' is a mass",
+                  60) == 0,
           "%s", pc_cfg_diag(cfg, 0));
-    CHECK(strncmp(pc_cfg_diag(cfg, 1), "--set newsection.sub.key: key 'newsection': unknown key", 50) == 0, "%s",
-          pc_cfg_diag(cfg, 1));
+    CHECK(strncmp(pc_cfg_diag(cfg, 1), "--set newsection.sub.key: key 'newsection': unknown key", 50) == 0,
+          "%s", pc_cfg_diag(cfg, 1));
   }
   pc_cfg_destroy(&cfg);
   pc_units_destroy(&u);
@@ -478,10 +559,13 @@ static int set_errors(void)
   dump(cfg);
   CHECK(pc_cfg_ndiag(cfg) == 5, "%d diags", pc_cfg_ndiag(cfg));
   if (pc_cfg_ndiag(cfg) == 5) {
-    CHECK(strstr(pc_cfg_diag(cfg, 0), "--set particles.diameter: malformed override") == pc_cfg_diag(cfg, 0), "%s", pc_cfg_diag(cfg, 0));
-    CHECK(strstr(pc_cfg_diag(cfg, 3), "'particles.diameter' is a single value, not a map") != NULL, "%s", pc_cfg_diag(cfg, 3));
-    CHECK(strncmp(pc_cfg_diag(cfg, 4), "--set particles.diameter: key 'particles.diameter': invalid value", 60) == 0, "%s",
-          pc_cfg_diag(cfg, 4));
+    CHECK(strstr(pc_cfg_diag(cfg, 0), "--set particles.diameter: malformed override") == pc_cfg_diag(cfg, 0),
+          "%s", pc_cfg_diag(cfg, 0));
+    CHECK(strstr(pc_cfg_diag(cfg, 3), "'particles.diameter' is a single value, not a map") != NULL, "%s",
+          pc_cfg_diag(cfg, 3));
+    CHECK(strncmp(pc_cfg_diag(cfg, 4), "--set particles.diameter: key 'particles.diameter': invalid value",
+                  60) == 0,
+          "%s", pc_cfg_diag(cfg, 4));
   }
   /* The tree is unchanged by the failed overrides. */
   tparams p;
@@ -553,15 +637,18 @@ static int to_yaml_round_trip(void)
   CHECK(y2 && strcmp(y1, y2) == 0, "round trip differs:\n%s\n---\n%s", y1, y2 ? y2 : "");
   /* Values survive: quoted text stays text, order is file order, overrides applied. */
   const pc_node *n = pc_cfg_get(b, NULL, "name");
-  CHECK(n && strcmp(pc_node_scalar(n), "it's: \"quoted\" # not a comment") == 0, "name '%s'", n ? pc_node_scalar(n) : "");
+  CHECK(n && strcmp(pc_node_scalar(n), "it's: \"quoted\" # not a comment") == 0, "name '%s'",
+        n ? pc_node_scalar(n) : "");
   CHECK(strstr(y1, "flag: \"true\"") != NULL, "quoted true stays quoted");
-  CHECK(strstr(y1, "count: 500") != NULL && strstr(y1, "diameter: 0.7 mm\n  count: 500") != NULL, "order and override:\n%s", y1);
+  CHECK(strstr(y1, "count: 500") != NULL && strstr(y1, "diameter: 0.7 mm\n  count: 500") != NULL,
+        "order and override:\n%s", y1);
   const pc_node *c = pc_cfg_get(b, NULL, "candidates");
   CHECK(c && pc_node_kind(c) == PC_NODE_SEQ && pc_node_len(c) == 4, "candidates");
   const pc_node *c1 = pc_node_item(c, 1);
   CHECK(c1 && pc_node_len(c1) == 2 && strcmp(pc_node_scalar(pc_node_item(c1, 1)), "y, z") == 0, "flow item");
   CHECK(strcmp(pc_node_scalar(pc_node_item(c, 2)), "-3") == 0, "negative scalar item");
-  CHECK(strncmp(y1, "kind: test\n", 11) == 0 && strstr(y1, "zz:\n  added: [1 MPa, 2 MPa]\n") != NULL, "added last:\n%s", y1);
+  CHECK(strncmp(y1, "kind: test\n", 11) == 0 && strstr(y1, "zz:\n  added: [1 MPa, 2 MPa]\n") != NULL,
+        "added last:\n%s", y1);
   pc_free(&ctx, y1, strlen(y1) + 1);
   if (y2) pc_free(&ctx, y2, strlen(y2) + 1);
   pc_cfg_destroy(&a);
@@ -604,7 +691,8 @@ static int accessors(void)
   CHECK_REL(t, 20 * 365.25 * 86400, 1e-15);
   CHECK(pc_cfg_quantity(cfg, life, "life", "s", 0, 1e8, &t) == PC_ERR_CONFIG, "range via accessor");
   const pc_node *c = pc_cfg_get(cfg, NULL, "candidates");
-  CHECK(pc_node_kind(c) == PC_NODE_SEQ && pc_node_len(c) == 2 && pc_node_line(c) == 4 && pc_node_col(c) == 3, "seq at 4:3");
+  CHECK(pc_node_kind(c) == PC_NODE_SEQ && pc_node_len(c) == 2 && pc_node_line(c) == 4 && pc_node_col(c) == 3,
+        "seq at 4:3");
   titem it[2];
   for (int i = 0; i < 2; i++) {
     char prefix[32];
@@ -618,19 +706,25 @@ static int accessors(void)
   CHECK(pc_cfg_get(cfg, NULL, "life.x") == NULL && pc_cfg_get(cfg, NULL, "nope") == NULL, "absent");
   /* A key with dots in it (grid axes) is found whole. */
   const pc_node *ax = pc_cfg_get(cfg, NULL, "axes.particles.diameter");
-  CHECK(ax && pc_node_kind(ax) == PC_NODE_SEQ && pc_node_len(ax) == 2 && pc_node_line(ax) == 10, "dotted key");
+  CHECK(ax && pc_node_kind(ax) == PC_NODE_SEQ && pc_node_len(ax) == 2 && pc_node_line(ax) == 10,
+        "dotted key");
   pc_node_mark_used(cfg, pc_cfg_get(cfg, NULL, "opaque"));
   CHECK(pc_cfg_check_unknown(cfg) == PC_ERR_CONFIG, "misspelt item key found");
   dump(cfg);
   CHECK(pc_cfg_ndiag(cfg) == 2, "%d diags", pc_cfg_ndiag(cfg));
   if (pc_cfg_ndiag(cfg) == 2) {
-    CHECK(strncmp(pc_cfg_diag(cfg, 0), "r.yaml:2:7: key 'life': 20 year (= 631152000 s) is out of range", 60) == 0, "%s", pc_cfg_diag(cfg, 0));
-    CHECK(strncmp(pc_cfg_diag(cfg, 1), "r.yaml:7:5: key 'candidates[1].sise': unknown key; did you mean 'size'?", 70) == 0, "%s",
-          pc_cfg_diag(cfg, 1));
+    CHECK(strncmp(pc_cfg_diag(cfg, 0), "r.yaml:2:7: key 'life': 20 year (= 631152000 s) is out of range",
+                  60) == 0,
+          "%s", pc_cfg_diag(cfg, 0));
+    CHECK(strncmp(pc_cfg_diag(cfg, 1),
+                  "r.yaml:7:5: key 'candidates[1].sise': unknown key; did you mean 'size'?", 70) == 0,
+          "%s", pc_cfg_diag(cfg, 1));
   }
-  pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "kind"), "kind", "unknown kind '%s' (allowed: %s)", pc_cfg_kind(cfg), "dem, grid");
-  CHECK(strcmp(pc_cfg_diag(cfg, pc_cfg_ndiag(cfg) - 1), "r.yaml:1:7: key 'kind': unknown kind 'rank' (allowed: dem, grid)") == 0, "%s",
-        pc_cfg_diag(cfg, pc_cfg_ndiag(cfg) - 1));
+  pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "kind"), "kind", "unknown kind '%s' (allowed: %s)",
+               pc_cfg_kind(cfg), "dem, grid");
+  CHECK(strcmp(pc_cfg_diag(cfg, pc_cfg_ndiag(cfg) - 1),
+               "r.yaml:1:7: key 'kind': unknown kind 'rank' (allowed: dem, grid)") == 0,
+        "%s", pc_cfg_diag(cfg, pc_cfg_ndiag(cfg) - 1));
   CHECK(pc_cfg_ctx(cfg) == &ctx && pc_cfg_units(cfg) == u, "ctx/units");
   pc_cfg_destroy(&cfg);
   pc_units_destroy(&u);
@@ -656,8 +750,10 @@ static int nomem_run(pc_ctx *ctx, pc_units *u, const char *text, long n, int *fa
     s2 = pc_cfg_check_unknown(cfg);
     if (s2 != PC_OK) worst = s2;
     char *y = pc_cfg_to_yaml(cfg);
-    if (!y) worst = PC_ERR_NOMEM;
-    else pc_free(ctx, y, strlen(y) + 1);
+    if (!y)
+      worst = PC_ERR_NOMEM;
+    else
+      pc_free(ctx, y, strlen(y) + 1);
     s2 = pc_cfg_clone(cfg, &cl);
     if (s2 != PC_OK) worst = s2;
     if ((s2 == PC_OK) != (cl != NULL)) worst = PC_ERR_INVALID;
@@ -674,7 +770,8 @@ static int alloc_failures(void)
   pc_ctx ctx;
   pc_ctx_init(&ctx);
   pc_units *u = units_or_die(&ctx);
-  static const char *bad = "kind: test\nparticles:\n  diameter: 7\n  diameter: 8\n  shap: x\nbreakage: {enabled: maybe}\n";
+  static const char *bad =
+      "kind: test\nparticles:\n  diameter: 7\n  diameter: 8\n  shap: x\nbreakage: {enabled: maybe}\n";
   for (int which = 0; which < 2; which++) {
     const char *text = which ? bad : good_text;
     long n = 1;

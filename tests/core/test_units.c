@@ -1,21 +1,23 @@
 /* test_units.c - quantities with units: good inputs in SI, US customary and
  * oilfield units checked against exact conversion factors; every error path
  * (bare number, wrong dimension, garbage, empty, overflow, NaN) and its message. */
-#include "pc_units.h"
 #include "pc_test.h"
+#include "pc_units.h"
 
 #include <pthread.h>
 #include <stdlib.h>
 
+/* clang-format off */
 /* pc-test-cases: lengths pressures temperatures times rates_and_densities permeability gradients convert bare_number wrong_dimension garbage family threads */
+/* clang-format on */
 
 /* Exact definitions. */
-#define FT 0.3048
-#define INCH 0.0254
-#define LBF 4.4482216152605
-#define PSI (LBF / (INCH * INCH)) /* 6894.757293168361 Pa */
+#define FT     0.3048
+#define INCH   0.0254
+#define LBF    4.4482216152605
+#define PSI    (LBF / (INCH * INCH)) /* 6894.757293168361 Pa */
 #define US_GAL 3.785411784e-3
-#define DARCY 9.869233e-13
+#define DARCY  9.869233e-13
 
 static pc_units *units_or_die(pc_ctx *ctx)
 {
@@ -49,7 +51,9 @@ static int fails_with(pc_units *u, const char *text, const char *si, const char 
   double v = 12.5;
   pc_status s = pc_units_parse(u, &ctx, text, si, &v);
   int ok = s == PC_ERR_UNITS && strstr(ctx.msg, want) != NULL && v == 12.5;
-  if (!ok) fprintf(stderr, "  [%s] as %s: status %s, message [%s] (wanted [%s])\n", text ? text : "(null)", si, pc_status_name(s), ctx.msg, want);
+  if (!ok)
+    fprintf(stderr, "  [%s] as %s: status %s, message [%s] (wanted [%s])\n", text ? text : "(null)", si,
+            pc_status_name(s), ctx.msg, want);
   return ok;
 }
 
@@ -130,12 +134,14 @@ static int rates_and_densities(void)
   pc_units *u = units_or_die(&ctx);
   CHECK_REL(q(u, "0.1 m/s", "m/s"), 0.1, 1e-15);
   CHECK_REL(q(u, "32.174 ft/s^2", "m/s^2"), 32.174 * FT, 1e-15);
-  CHECK(fails_with(u, "9.81 m/s", "m/s^2", "is a speed (unit 'm/s'); expected an acceleration"), "speed for acceleration");
+  CHECK(fails_with(u, "9.81 m/s", "m/s^2", "is a speed (unit 'm/s'); expected an acceleration"),
+        "speed for acceleration");
   CHECK_REL(q(u, "1200 kg/m^3", "kg/m^3"), 1200, 1e-15);
   CHECK_REL(q(u, "2.65 g/cm^3", "kg/m^3"), 2650, 1e-14);
   /* Proppant areal concentration; 1 lb = 0.45359237 kg exactly. */
   CHECK_REL(q(u, "2 lb/ft^2", "kg/m^2"), 2 * 0.45359237 / (FT * FT), 1e-12);
-  CHECK(fails_with(u, "2 lb", "kg/m^2", "is a mass (unit 'lb'); expected an areal concentration"), "mass for concentration");
+  CHECK(fails_with(u, "2 lb", "kg/m^2", "is a mass (unit 'lb'); expected an areal concentration"),
+        "mass for concentration");
   CHECK_REL(q(u, "80 kJ/mol", "J/mol"), 80000, 1e-15);
   CHECK_REL(q(u, "8.314 J/mol", "J/mol"), 8.314, 1e-15);
   CHECK_REL(q(u, "10 L/s", "m^3/s"), 0.01, 1e-15);
@@ -262,7 +268,8 @@ static int family(void)
 {
   CHECK(strncmp(pc_units_family("Pa"), "pressure", 8) == 0, "%s", pc_units_family("Pa"));
   CHECK(strncmp(pc_units_family("m"), "length", 6) == 0, "%s", pc_units_family("m"));
-  CHECK(strncmp(pc_units_family("W/(m K)"), "thermal conductivity", 20) == 0, "%s", pc_units_family("W/(m K)"));
+  CHECK(strncmp(pc_units_family("W/(m K)"), "thermal conductivity", 20) == 0, "%s",
+        pc_units_family("W/(m K)"));
   CHECK(strncmp(pc_units_family("kg/m^3"), "density", 7) == 0, "%s", pc_units_family("kg/m^3"));
   CHECK(strncmp(pc_units_family("1"), "dimensionless", 13) == 0, "%s", pc_units_family("1"));
   CHECK(pc_units_family("furlong/fortnight") != NULL, "never NULL");
@@ -280,7 +287,8 @@ static void *worker(void *arg)
     pc_ctx ctx;
     pc_ctx_init(&ctx);
     double v = 0;
-    if (pc_units_parse(shared_units, &ctx, "5000 psi", "Pa", &v) != PC_OK || fabs(v - 5000 * PSI) > 1e-6) bad++;
+    if (pc_units_parse(shared_units, &ctx, "5000 psi", "Pa", &v) != PC_OK || fabs(v - 5000 * PSI) > 1e-6)
+      bad++;
     if (pc_units_parse(shared_units, &ctx, "225 degC", "K", &v) != PC_OK || fabs(v - 498.15) > 1e-9) bad++;
     if (pc_units_parse(shared_units, &ctx, "0.7", "m", &v) != PC_ERR_UNITS) bad++;
   }
@@ -293,7 +301,8 @@ static int threads(void)
   pc_ctx_init(&ctx);
   shared_units = units_or_die(&ctx);
   pthread_t t[4];
-  for (int i = 0; i < 4; i++) CHECK(pthread_create(&t[i], NULL, worker, NULL) == 0, "thread %d", i);
+  for (int i = 0; i < 4; i++)
+    CHECK(pthread_create(&t[i], NULL, worker, NULL) == 0, "thread %d", i);
   for (int i = 0; i < 4; i++) {
     void *r = NULL;
     pthread_join(t[i], &r);
@@ -306,12 +315,18 @@ static int threads(void)
 int main(int argc, char **argv)
 {
   static const pc_test_case cases[] = {
-      {"lengths", lengths},         {"pressures", pressures},
-      {"temperatures", temperatures}, {"times", times},
-      {"rates_and_densities", rates_and_densities}, {"permeability", permeability},
-      {"gradients", gradients},     {"convert", convert},
-      {"bare_number", bare_number}, {"wrong_dimension", wrong_dimension},
-      {"garbage", garbage},         {"family", family},
+      {"lengths", lengths},
+      {"pressures", pressures},
+      {"temperatures", temperatures},
+      {"times", times},
+      {"rates_and_densities", rates_and_densities},
+      {"permeability", permeability},
+      {"gradients", gradients},
+      {"convert", convert},
+      {"bare_number", bare_number},
+      {"wrong_dimension", wrong_dimension},
+      {"garbage", garbage},
+      {"family", family},
       {"threads", threads},
   };
   return pc_test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
