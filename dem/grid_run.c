@@ -689,8 +689,8 @@ pc_status dem_grid_run(pc_ctx *ctx, const dem_grid *g, const char *path, const d
     int c, f;
     dem_grid_writer_counts(w, &c, &f);
     char txt[96];
-    if (c + f < n) snprintf(txt, sizeof txt, "interrupted (%d of %d points done)", c + f, n);
-    else if (f) snprintf(txt, sizeof txt, "complete (%d of %d points failed)", f, n);
+    if (c + f < n) snprintf(txt, sizeof txt, "incomplete: interrupted (%d of %d points done)", c + f, n);
+    else if (f) snprintf(txt, sizeof txt, "complete (%d of %d points failed; see /index)", f, n);
     else snprintf(txt, sizeof txt, "complete");
     pc_store_set_start_time(w->st, start_unix);
     pc_ctx keep = *ctx;
