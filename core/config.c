@@ -407,8 +407,8 @@ static void offset_to_pos(const char *text, size_t len, size_t off, int *line, i
     if (text[i] == '\n') {
       l++;
       c = 1;
-    } else {
-      c++;
+    } else if (((unsigned char)text[i] & 0xC0) != 0x80) {
+      c++; /* columns count characters, as libyaml's marks do, not UTF-8 bytes */
     }
   }
   *line = l;

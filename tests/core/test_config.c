@@ -407,6 +407,8 @@ static int syntax_errors(void)
         "bad indentation");
   /* Invalid UTF-8 (a Latin-1 byte): the reader's offset becomes line/column. */
   CHECK(expect_one(u, "kind: test\nname: caf\xe9\n", "2:10", NULL, "UTF-8"), "invalid utf-8");
+  CHECK(expect_one(u, "kind: test\nname: \xc3\xa9t\xc3\xa9 caf\xe9\n", "2:14", NULL, "UTF-8"),
+        "invalid utf-8 after valid");
   CHECK(expect_one(u, "kind: test\n---\nkind: other\n", "2:1", NULL, "more than one YAML document"),
         "two documents");
   CHECK(expect_one(u, "kind: &k test\nname: *k\n", "2:7", NULL, "aliases"), "alias");
