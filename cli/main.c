@@ -46,7 +46,7 @@ static void main_help(void)
   printf("propcond %s - from a proppant pack to a fracture's conductivity\n\n", PC_VERSION);
   printf("usage: propcond <command> [options]\n       propcond <command> --help\n\ncommands:\n");
   for (int i = 0; pc_cli_commands[i]; i++)
-    printf("  %-10s %s\n", pc_cli_commands[i]->name, pc_cli_commands[i]->summary);
+    printf("  %-16s %s\n", pc_cli_commands[i]->name, pc_cli_commands[i]->summary);
   printf("\nexit codes: 0 ok, 1 run failed, 2 usage or config error\n");
   printf("options of every command: -o FILE, --set KEY=VALUE, -q, -v, -h (see propcond <command> --help)\n");
 }

@@ -34,7 +34,7 @@ expect version 0 "SUNDIALS" -- "$P" --version
 
 # The help lists exactly the commands that have a source file, and every one of them.
 listed=$("$P" --help | awk '/^commands:/{f=1;next} /^$/{f=0} f{print $1}' | sort)
-present=$(cd "$S/cli" && ls cmd_*.c | sed 's/^cmd_//; s/\.c$//' | sort)
+present=$(cd "$S/cli" && ls cmd_*.c | sed 's/^cmd_//; s/\.c$//; s/_/-/g' | sort)
 if [ "$listed" = "$present" ]; then pass=$((pass + 1)); else
   fail=$((fail + 1)); echo "FAIL help-lists-commands: listed [$listed] vs sources [$present]"; fi
 # Every listed command answers --help with its usage line.
