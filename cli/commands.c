@@ -4,6 +4,7 @@
 #include "cli.h"
 
 extern const pc_cli_command pc_cmd_check;
+extern const pc_cli_command pc_cmd_dem;
 extern const pc_cli_command pc_cmd_rank;
 extern const pc_cli_command pc_cmd_table;
 extern const pc_cli_command pc_cmd_fit;
@@ -13,6 +14,7 @@ extern const pc_cli_command pc_cmd_single_particle;
 
 const pc_cli_command *const pc_cli_commands[] = {
     &pc_cmd_check,
+    &pc_cmd_dem,
     &pc_cmd_rank,
     &pc_cmd_table,
     &pc_cmd_fit,

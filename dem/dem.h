@@ -49,11 +49,10 @@ typedef struct {
   double safety_factor;      /* time step = factor * critical step, - */
   double time_step;          /* fixed step, s; 0 = auto from the critical step */
   /* pack preparation */
-  double pack_friction;      /* particle-particle friction during deposition, - */
-  double pack_loose_void_ratio; /* void ratio of the random cloud the deposition starts from, - */
-  double pack_gravity_factor;   /* gravity multiplier during deposition only, - */
-  double pack_velocity;      /* platen speed when compacting to e0, m/s */
-  double pack_ke_tol;        /* settled when kinetic energy / (N m g d0) is below this, - */
+  double pack_friction;      /* particle-particle friction during radius growth, - */
+  long pack_growth_steps;    /* steps over which radii grow from 1/2 to full size, - */
+  double pack_gravity_factor; /* gravity multiplier during growth only, - */
+  double pack_ke_tol;        /* settled when kinetic energy / max(elastic energy, N m g d0) is below this, - */
   double pack_ubf_tol;       /* ... and the unbalanced-force ratio below this, - */
   long pack_max_steps;       /* cap on steps of each preparation stage, - */
   /* loading */

@@ -49,20 +49,18 @@ static const pc_key dem_keys[] = {
      "time step = factor x min(Rayleigh step, linear wall step)"},
     {"time.step", PC_KEY_QUANTITY, "s", 0, 1, "0 s", OFF(time_step), NULL,
      "fixed time step; 0 = automatic; above the critical step is an error"},
-    {"pack.friction", PC_KEY_REAL, NULL, 0, 10, "0.5", OFF(pack_friction), NULL,
-     "particle-particle friction during deposition (higher gives a looser pack)"},
-    {"pack.loose_void_ratio", PC_KEY_REAL, NULL, 0.5, 50, "2", OFF(pack_loose_void_ratio), NULL,
-     "void ratio of the random cloud the deposition starts from (sets its cell height)"},
-    {"pack.gravity_factor", PC_KEY_REAL, NULL, 1, 1e5, "100", OFF(pack_gravity_factor), NULL,
-     "gravity multiplier during deposition only (shortens the fall; restored before loading)"},
-    {"pack.velocity", PC_KEY_QUANTITY, "m/s", 1e-6, 100, "0.05 m/s", OFF(pack_velocity), NULL,
-     "platen speed while compacting the deposit to e0"},
+    {"pack.friction", PC_KEY_REAL, NULL, 0, 10, "0", OFF(pack_friction), NULL,
+     "particle-particle friction during radius growth (lower locks in less stress; too low and the pack sinks)"},
+    {"pack.growth_steps", PC_KEY_INT, NULL, 100, 1e9, "10000", OFF(pack_growth_steps), NULL,
+     "fewest steps over which radii grow from half to full size (growth pauses while contacts overlap; cap 50x)"},
+    {"pack.gravity_factor", PC_KEY_REAL, NULL, 0, 1e5, "1", OFF(pack_gravity_factor), NULL,
+     "gravity multiplier during radius growth only"},
     {"pack.ke_tol", PC_KEY_REAL, NULL, 0, 1, "1e-6", OFF(pack_ke_tol), NULL,
-     "settled when kinetic energy / (N m g d0) is below this"},
+     "settled when kinetic energy / max(elastic energy, N m g d0) is below this"},
     {"pack.ubf_tol", PC_KEY_REAL, NULL, 0, 1, "0.02", OFF(pack_ubf_tol), NULL,
      "settled when the unbalanced-force ratio is below this"},
-    {"pack.max_steps", PC_KEY_INT, NULL, 100, 1e10, "2000000", OFF(pack_max_steps), NULL,
-     "cap on the steps of each preparation stage (exceeding it is an error)"},
+    {"pack.max_steps", PC_KEY_INT, NULL, 100, 1e10, "20000", OFF(pack_max_steps), NULL,
+     "cap on the settling steps (reaching it is recorded and warned about, not an error)"},
     {"loading.velocity", PC_KEY_QUANTITY, "m/s", 1e-6, 100, "0.1 m/s", OFF(loading_velocity), NULL,
      "platen speed (downwards)"},
     {"loading.target_stress", PC_KEY_QUANTITY, "Pa", 1, 1e11, "35 MPa", OFF(target_stress), NULL,
@@ -122,13 +120,12 @@ void dem_params_default(dem_params *p)
   p->gravity = 9.81;
   p->safety_factor = 0.15;
   p->time_step = 0;
-  p->pack_friction = 0.5;
-  p->pack_loose_void_ratio = 2.0;
-  p->pack_gravity_factor = 100;
-  p->pack_velocity = 0.05;
+  p->pack_friction = 0;
+  p->pack_growth_steps = 10000;
+  p->pack_gravity_factor = 1;
   p->pack_ke_tol = 1e-6;
   p->pack_ubf_tol = 0.02;
-  p->pack_max_steps = 2000000;
+  p->pack_max_steps = 20000;
   p->loading_velocity = 0.1;
   p->target_stress = 35e6;
   p->max_strain = 0.5;
@@ -184,10 +181,6 @@ static int check_reason(const dem_params *p, char *why, size_t n)
                       dm, e),
              1;
   }
-  if (p->pack_loose_void_ratio <= p->void_ratio)
-    return snprintf(why, n, "pack.loose_void_ratio %g must exceed the target void ratio %g",
-                    p->pack_loose_void_ratio, p->void_ratio),
-           1;
   if (p->breakage.enabled) {
     if (!dem_frm_scheme_find(p->breakage.scheme))
       return snprintf(why, n, "unknown breakage scheme '%s' (allowed: %s)", p->breakage.scheme,

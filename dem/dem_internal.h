@@ -1,0 +1,175 @@
+/* dem_internal.h - the scene struct and the engine's internal functions,
+ * shared by the dem/ sources only (the engine and the FRM breakage code). Not installed,
+ * not for the CLI. Read this before touching particles from outside the step.
+ *
+ * Particle data is structure-of-arrays, indices 0..n-1, capacity `cap`.
+ * Indices are NOT stable: dem_particles_remove moves the last particle into
+ * the hole. `id` is stable and unique for the life of the scene.
+ * Contacts live in a half neighbour list (CSR by the lower index, partner
+ * indices ascending): pair k of row i has partner nbr_j[k], tangential
+ * history ft[.][k] and the last normal force fn[k]. */
+#ifndef DEM_INTERNAL_H
+#define DEM_INTERNAL_H
+#include "dem.h"
+
+#define DEM_PI 3.14159265358979323846
+
+/* Walls, also used as negative partner codes in fmax_partner. */
+enum { DEM_WALL_BOTTOM = 0, DEM_WALL_SIDE = 1, DEM_WALL_PLATEN = 2, DEM_NWALLS = 3 };
+#define DEM_PARTNER_WALL(w) (-1 - (w)) /* fmax_partner value for wall w */
+
+/* Per-step timers and counters. */
+typedef struct {
+  pc_timer detect, force, integrate;
+  long steps;            /* steps taken by this scene (all stages) */
+  long nbr_builds;       /* neighbour-list rebuilds */
+  long nbr_regrow;       /* neighbour-list capacity grew during a rebuild (safety net, logged) */
+} dem_counters;
+
+struct dem_scene {
+  pc_ctx *ctx;           /* borrowed; errors are raised here */
+  dem_params p;          /* copy of the parameters */
+  pc_rng rng;            /* the scene's RNG (pack generation; FRM draws may use it) */
+
+  /* ---- particles (SoA), n live, cap allocated ---- */
+  long n, cap;
+  double *x, *y, *z;     /* centre, m */
+  double *vx, *vy, *vz;  /* velocity, m/s */
+  double *wx, *wy, *wz;  /* angular velocity, rad/s */
+  double *fx, *fy, *fz;  /* total force of this step (contacts + gravity, undamped), N */
+  double *tx, *ty, *tz;  /* total moment about the centre, N m */
+  double *r;             /* radius, m */
+  double *r_final;       /* radius to grow to (pack preparation; FRM growing schemes), m */
+  double *m;             /* mass (density scaling included), kg */
+  double *im, *iI;       /* 1/mass (1/kg) and 1/moment of inertia (1/(kg m^2)) */
+  long *id;              /* stable unique id, - */
+  long *parent;          /* id of the parent particle, -1 for originals */
+  int *generation;       /* 0 for originals, parent's + 1 for fragments */
+  int *ncontact;         /* particle-particle contacts in the last force evaluation, - */
+  double *wft[DEM_NWALLS][3]; /* wall tangential force history, per wall and component, N */
+  /* Breakage tracking, allocated only when breakage.enabled and filled by the
+   * force loop variant that tracks (walls included): */
+  double *fmax;          /* largest normal contact force on the particle this step, N */
+  double *fmax_nx, *fmax_ny, *fmax_nz; /* unit normal of that contact (from the particle to the partner) */
+  long *fmax_partner;    /* particle index of that contact, or DEM_PARTNER_WALL(w), -1000 none */
+  double *strength;      /* per-particle strength, Pa (for FRM to fill; NaN = not drawn yet) */
+  long next_id;          /* next id to hand out */
+  long broken;           /* particles replaced by breakage so far (FRM increments) */
+  double r_min, r_max;   /* smallest / largest live radius, m (dem_scene_refresh_sizes) */
+  struct dem_frm_state *frm; /* FRM bookkeeping (dem/frm.c): NULL until the first dem_frm_check, freed by dem_frm_destroy */
+
+  /* ---- neighbour list (Verlet skin), CSR half list ---- */
+  double skin;           /* Verlet skin, m */
+  double *xb, *yb, *zb, *rb; /* positions and radii at the last build, m */
+  long *nbr_start;       /* cap+1 row starts */
+  long *nbr_j;           /* partner index per pair */
+  double *ft[3];         /* tangential force history per pair (global frame), N */
+  double *dn;            /* normal overlap at the last evaluation per pair (0: not touching), m */
+  double *fn;            /* normal force at the last evaluation per pair, N */
+  long npairs, pcap;     /* pairs in the list, capacity */
+  /* spare buffers for rebuilds (history is carried from the old list) */
+  long *nbr_start2, *nbr_j2;
+  double *ft2[3], *dn2, *fn2;
+  int nbr_dirty;         /* force a rebuild before the next force evaluation */
+
+  /* ---- cell grid ---- */
+  int gx, gy, gz;        /* cells per axis */
+  double cell_size;      /* m, >= 2 r_max + skin */
+  double gx0, gy0;       /* grid origin (x, y), m; z starts at 0 */
+  long *cell_start;      /* gx*gy*gz+1 */
+  long *cell_items;      /* cap: particle indices sorted by cell */
+  long *pcell;           /* cap: cell of each particle */
+
+  /* ---- walls ---- */
+  double Rc;             /* cylinder radius, m */
+  double zp;             /* platen height, m */
+  double vp;             /* platen velocity (z), m/s */
+  double wall_f[DEM_NWALLS]; /* normal force on each wall from the particles this step, N */
+  double kw_per_r, ksw_per_r; /* wall stiffness per radius: k = pi E_w r, N/m per m */
+
+  /* ---- material ---- */
+  double Estar;          /* E/(2(1-nu^2)), Pa */
+  double Gstar;          /* G/(2(2-nu)), Pa */
+  double mu;             /* current particle friction (pack or contact), - */
+  double g;              /* current gravity (along -z), m/s^2 */
+  double alpha;          /* current local damping, - */
+  double rho;            /* current density (scaled during loading if asked), kg/m^3 */
+
+  /* ---- time ---- */
+  double dt;             /* current step, s */
+  double dt_crit;        /* critical step at the current smallest particle, s */
+  double time;           /* simulated time, s */
+
+  /* ---- last force evaluation (filled by dem_forces) ---- */
+  double sum_fc;         /* sum over particle-particle contacts of |F_n|, N */
+  double max_fc;         /* largest particle-particle normal force, N */
+  long ncontacts;        /* particle-particle contacts, - */
+  double sum_fw;         /* sum of wall normal forces, N */
+  double max_overlap;    /* largest overlap / (r_i + r_j) of particle pairs, - */
+  double mean_overlap;   /* mean overlap / (r_i + r_j) over particle contacts, - */
+  long nwcontacts;       /* particle-wall contacts, - */
+  double e_elastic;      /* elastic energy of all contacts (normal Hertz + walls + tangential), J */
+
+  int pack_unsettled;    /* preparation stages that hit pack.max_steps before settling */
+  int f_valid;           /* f/t hold the forces of the current state (cleared by add/remove) */
+  dem_counters cnt;
+};
+
+/* ---- particles (scene.c) ---- */
+/* Grow the particle arrays to hold `need` particles (allocation: call at
+ * creation or at breakage events only). */
+pc_status dem_particles_reserve(dem_scene *s, long need);
+/* Append a particle (new id; parent/generation as given, parent -1 for an
+ * original). Mass and inertia from radius and the scene density. Its contacts
+ * are found at the next neighbour rebuild (forced); *index gets its index.
+ * Grows storage if needed (allocation: breakage events only). */
+pc_status dem_particles_add(dem_scene *s, const double pos[3], const double vel[3], const double omega[3],
+                            double radius, long parent, int generation, long *index);
+/* Delete particle i: the last particle moves into slot i (its index changes
+ * from n-1 to i), pair histories of i are dropped and those of the moved
+ * particle are remapped; the list stays valid. Cannot fail. */
+void dem_particles_remove(dem_scene *s, long i);
+/* Recompute mass/inertia of particle i from its radius (after a radius change). */
+void dem_particle_set_radius(dem_scene *s, long i, double radius);
+/* Recompute r_min/r_max and the critical step (and dt when automatic);
+ * call after any radius change (fragments make particles smaller). */
+void dem_scene_refresh_sizes(dem_scene *s);
+/* Critical time step for the current particles, s. */
+double dem_critical_step(const dem_scene *s);
+
+/* ---- contacts (contact.c) ---- */
+/* Rebuild the neighbour list if any particle moved (or grew) more than half
+ * the skin since the last build, or if nbr_dirty; carries tangential history. */
+pc_status dem_neighbors_update(dem_scene *s);
+pc_status dem_neighbors_build(dem_scene *s);
+/* Evaluate all contact forces and moments (+ gravity) into f/t. Tracks fmax
+ * (walls included) only when breakage is enabled (separate loop variant). */
+void dem_forces(dem_scene *s);
+/* Brute-force O(N^2) list of touching pairs (i<j, ascending), for tests. */
+long dem_contacts_brute(const dem_scene *s, long *pi, long *pj, long max);
+
+/* ---- stepping (step.c) ---- */
+/* One velocity-Verlet step with local damping; moves the platen by vp*dt.
+ * Returns PC_ERR_UNSTABLE on non-finite state. */
+pc_status dem_step(dem_scene *s);
+/* n plain steps. Neither dem_step nor dem_steps calls dem_frm_check (FRM's
+ * re-equilibration may call them); the loading loop in run.c does. */
+pc_status dem_steps(dem_scene *s, long n);
+double dem_kinetic_energy(const dem_scene *s); /* translational + rotational, J */
+/* mean |F_unbalanced| / mean |contact force| (PFC's ratio), - */
+double dem_unbalanced_ratio(const dem_scene *s);
+/* Solid volume sum 4/3 pi r^3, m^3. */
+double dem_solid_volume(const dem_scene *s);
+/* Top of the pack: max(z + r), m. */
+double dem_pack_top(const dem_scene *s);
+
+/* ---- preparation (pack.c) ---- */
+typedef struct {
+  double e0;             /* reached void ratio, - */
+  double h0;             /* pack height, m */
+  double e_deposit;      /* void ratio of the loose deposit before compaction, - */
+  long steps;            /* steps taken, - */
+  double sigma0;         /* platen stress after the final settle, Pa */
+} dem_pack_info;
+pc_status dem_pack_prepare(dem_scene *s, dem_pack_info *info);
+#endif

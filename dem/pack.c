@@ -1,0 +1,162 @@
+/* pack.c - pack preparation to a target void ratio (docs/dem.md, "Pack
+ * preparation"): a random non-overlapping cloud at half size in the closed
+ * cell of height H, radius growth to full size with the preparation friction
+ * (N and H fix e0), settling, then the contact friction and a second settle
+ * under gravity; the platen follows the pack top if the pack sank. */
+#include <math.h>
+
+#include "dem_internal.h"
+
+#define CHECK_EVERY 200
+/* mean overlap / (r_i + r_j) of the contacts under which radii keep growing */
+#define GROW_OVERLAP 5e-4
+
+/* Random sequential addition at radius `scale * r_final` using the scene's
+ * cell grid as a hash (cell_start as heads, pcell as next links). */
+static pc_status place_cloud(dem_scene *s, long N, double height, double scale)
+{
+  const dem_params *p = &s->p;
+  long ncell = (long)s->gx * s->gy * s->gz;
+  long *head = s->cell_start, *next = s->pcell;
+  for (long c = 0; c <= ncell; c++) head[c] = -1;
+  double rmax = 0.5 * p->particle_diameter * (1.0 + p->size_spread);
+  for (long k = 0; k < N; k++) {
+    double rf = 0.5 * p->particle_diameter * (1.0 + p->size_spread * (2.0 * pc_rng_uniform(&s->rng) - 1.0));
+    double r = scale * rf;
+    int placed = 0;
+    for (long attempt = 0; attempt < 100000 && !placed; attempt++) {
+      double lim = s->Rc - r;
+      double x = (2.0 * pc_rng_uniform(&s->rng) - 1.0) * lim;
+      double y = (2.0 * pc_rng_uniform(&s->rng) - 1.0) * lim;
+      if (x * x + y * y > lim * lim) continue;
+      double z = r + pc_rng_uniform(&s->rng) * (height - 2.0 * r);
+      int cx = (int)floor((x - s->gx0) / s->cell_size), cy = (int)floor((y - s->gy0) / s->cell_size);
+      int cz = (int)floor(z / s->cell_size);
+      if (cz >= s->gz) cz = s->gz - 1;
+      int ok = 1;
+      for (int dz = -1; dz <= 1 && ok; dz++)
+        for (int dy = -1; dy <= 1 && ok; dy++)
+          for (int dx = -1; dx <= 1 && ok; dx++) {
+            int x2 = cx + dx, y2 = cy + dy, z2 = cz + dz;
+            if (x2 < 0 || y2 < 0 || z2 < 0 || x2 >= s->gx || y2 >= s->gy || z2 >= s->gz) continue;
+            for (long j = head[((long)z2 * s->gy + y2) * s->gx + x2]; j >= 0; j = next[j]) {
+              double ddx = s->x[j] - x, ddy = s->y[j] - y, ddz = s->z[j] - z, rs = s->r[j] + r;
+              if (ddx * ddx + ddy * ddy + ddz * ddz < rs * rs) {
+                ok = 0;
+                break;
+              }
+            }
+          }
+      if (!ok) continue;
+      double pos[3] = {x, y, z};
+      long idx;
+      PC_TRY(dem_particles_add(s, pos, NULL, NULL, rf, -1, 0, &idx));
+      s->r[idx] = r; /* grows to r_final */
+      s->rb[idx] = r;
+      long c = ((long)cz * s->gy + cy) * s->gx + cx;
+      next[idx] = head[c];
+      head[c] = idx;
+      placed = 1;
+    }
+    if (!placed)
+      return pc_raise(s->ctx, PC_ERR_INVALID,
+                      "could not place particle %ld of %ld in the preparation cloud (height %.4g m); raise "
+                      "pack.loose_void_ratio",
+                      k + 1, N, height);
+  }
+  (void)rmax;
+  dem_scene_refresh_sizes(s);
+  s->nbr_dirty = 1;
+  s->f_valid = 0;
+  return PC_OK;
+}
+
+/* Step until kinetic energy and unbalanced-force ratio are under tolerance. */
+static pc_status settle(dem_scene *s, const char *what, long *steps)
+{
+  const dem_params *p = &s->p;
+  double gref = s->g > 0 ? s->g : 9.81;
+  double m0 = p->particle_density * DEM_PI / 6.0 * pow(p->particle_diameter, 3);
+  double eg = (double)s->n * m0 * gref * p->particle_diameter, eref = eg;
+  for (long k = 0; k < p->pack_max_steps; k += CHECK_EVERY) {
+    PC_TRY(dem_steps(s, CHECK_EVERY));
+    *steps += CHECK_EVERY;
+    if (pc_ctx_interrupted(s->ctx)) return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted during %s", what);
+    /* kinetic energy against the larger of the stored elastic energy and the
+     * pack's potential energy per diameter of fall */
+    eref = s->e_elastic > eg ? s->e_elastic : eg;
+    double ke = dem_kinetic_energy(s) / eref, ubf = dem_unbalanced_ratio(s);
+    if (ke < p->pack_ke_tol && ubf < p->pack_ubf_tol) return PC_OK;
+  }
+  /* Not settled within the cap: loose packs at near-zero stress keep a few
+   * rattlers moving for a long time. Go on, but say so (recorded). */
+  pc_log(s->ctx, PC_LOG_WARN,
+         "%s did not settle within pack.max_steps = %ld (kinetic energy ratio %.3g, tolerance %.3g; "
+         "unbalanced-force ratio %.3g, tolerance %.3g); continuing",
+         what, p->pack_max_steps, dem_kinetic_energy(s) / eref, p->pack_ke_tol, dem_unbalanced_ratio(s),
+         p->pack_ubf_tol);
+  s->pack_unsettled++;
+  return PC_OK;
+}
+
+pc_status dem_pack_prepare(dem_scene *s, dem_pack_info *info)
+{
+  const dem_params *p = &s->p;
+  long N = dem_params_count(p);
+  double A = DEM_PI * s->Rc * s->Rc;
+  long steps = 0;
+  s->zp = p->cell_height;
+  s->vp = 0;
+  PC_TRY(place_cloud(s, N, p->cell_height, 0.5));
+  /* 1. grow to full size in the closed cell with the preparation friction:
+   * the cell volume and N fix the void ratio; the friction decides how much
+   * stress the grown pack locks in (low friction: little). */
+  s->mu = p->pack_friction;
+  s->g = p->gravity * p->pack_gravity_factor;
+  s->alpha = p->damping_local;
+  /* Radii grow by 1/(2 growth_steps) of full size per step, but only while
+   * the mean overlap is under GROW_OVERLAP of the pairs' radius sum: free particles
+   * grow fast, a jammed cloud waits until it has rearranged. */
+  double f = 0.5, df = 0.5 / (double)p->pack_growth_steps;
+  long k = 0;
+  while (f < 1.0) {
+    if (!s->f_valid || s->mean_overlap < GROW_OVERLAP) {
+      f = f + df < 1.0 ? f + df : 1.0;
+      for (long i = 0; i < s->n; i++) s->r[i] = f * s->r_final[i];
+    }
+    PC_TRY(dem_step(s));
+    steps++;
+    if (++k > 50 * p->pack_growth_steps)
+      return pc_raise(s->ctx, PC_ERR_NUMERIC,
+                      "radius growth stalled at %.4f of full size after %ld steps: the cell cannot "
+                      "hold the pack at e0 = %g without compressing it; raise the void ratio or lower pack.friction",
+                      f, 50 * p->pack_growth_steps, p->void_ratio);
+    if ((k & 1023) == 0 && pc_ctx_interrupted(s->ctx))
+      return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted during radius growth");
+  }
+  pc_log(s->ctx, PC_LOG_INFO, "pack: grown in %ld steps", k);
+  /* 2. the real friction and gravity, settle */
+  s->mu = p->friction;
+  s->g = p->gravity;
+  PC_TRY(settle(s, "the pack", &steps));
+  /* 3. platen to the top of the pack: if the pack sank under gravity (it was
+   * not jammed at e0), the platen follows it down and e0 is not reached. */
+  double top = dem_pack_top(s);
+  if (top < s->zp) {
+    s->zp = top;
+    PC_TRY(settle(s, "the pack under the lowered platen", &steps));
+  }
+  info->h0 = s->zp;
+  info->e0 = A * s->zp / dem_solid_volume(s) - 1.0;
+  info->e_deposit = info->e0;
+  info->steps = steps;
+  info->sigma0 = s->wall_f[DEM_WALL_PLATEN] / A;
+  pc_log(s->ctx, PC_LOG_INFO, "pack: e0 = %.4f after %ld steps, platen stress %.4g Pa", info->e0, steps,
+         info->sigma0);
+  if (fabs(info->e0 - p->void_ratio) > 0.01)
+    return pc_raise(s->ctx, PC_ERR_INVALID,
+                    "the pack reached e0 = %.4f, not the target %.4f: it was not jammed at the target and sank; "
+                    "raise pack.friction (now %g) or the target void ratio",
+                    info->e0, p->void_ratio, p->pack_friction);
+  return PC_OK;
+}

@@ -1,0 +1,454 @@
+/* run.c - one whole oedometer run: preparation, loading by the platen to the
+ * target stress or strain limit, the record rows (void ratio, Kozeny-Carman
+ * permeability, coordination, forces, energies, inertial number), particle
+ * snapshots and size distributions at chosen stresses, and the store layout
+ * of docs/dem.md. The breakage hook is called from the loading loop only. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dem_internal.h"
+#include "frm.h"
+
+const char *const dem_record_columns[DEM_NCOLS] = {
+    "strain",          "stress_platen_MPa", "stress_base_MPa",       "void_ratio",           "permeability_m2",
+    "k_over_k0",       "specific_surface_per_m", "particles",        "broken",               "coordination",
+    "coordination_mech", "mean_contact_force_N", "max_contact_force_N", "kinetic_energy_J", "unbalanced_force_ratio",
+    "inertial_number", "time_s",            "step",                  "height_m",             "elastic_energy_J"};
+const char *const dem_record_units[DEM_NCOLS] = {"",  "MPa", "MPa", "", "m^2", "",  "1/m", "", "", "",
+                                                 "",  "N",   "N",   "J", "",   "",  "s",   "", "m", "J"};
+
+#define KC_C 5.0 /* Kozeny-Carman constant */
+
+typedef struct {
+  double *rows;     /* nrec x DEM_NCOLS */
+  long nrec, cap;
+  double k0;        /* permeability of the first row, m^2 */
+  long step0;       /* scene step count when loading began */
+  double h0;        /* height at the start of loading, m */
+  double t0;        /* simulated time at the start of loading, s */
+} records;
+
+/* One record row from the current state. */
+static void record_row(dem_scene *s, records *rec)
+{
+  if (rec->nrec >= rec->cap) return; /* sized for max_strain; cannot overflow in practice */
+  double A = DEM_PI * s->Rc * s->Rc;
+  double vs = dem_solid_volume(s);
+  double e = A * s->zp / vs - 1.0;
+  double s2 = 0, s3 = 0;
+  for (long i = 0; i < s->n; i++) {
+    double d = 2.0 * s->r[i];
+    s2 += d * d, s3 += d * d * d;
+  }
+  double S0 = 6.0 * s2 / s3;
+  double K = e * e * e / ((1.0 + e) * KC_C * S0 * S0);
+  if (rec->nrec == 0) rec->k0 = K;
+  /* Coordination: particle-particle contacts only. Mechanical coordination
+   * (Thornton 2000) drops rattlers, particles with fewer than 2 contacts:
+   * Z_m = (2C - N1) / (N - N0 - N1). */
+  long n0 = 0, n1 = 0;
+  for (long i = 0; i < s->n; i++) {
+    if (s->ncontact[i] == 0) n0++;
+    else if (s->ncontact[i] == 1) n1++;
+  }
+  double C = (double)s->ncontacts;
+  double Z = s->n ? 2.0 * C / (double)s->n : 0;
+  long nm = s->n - n0 - n1;
+  double Zm = nm > 0 ? (2.0 * C - (double)n1) / (double)nm : 0;
+  double sp = s->wall_f[DEM_WALL_PLATEN] / A, sb = s->wall_f[DEM_WALL_BOTTOM] / A;
+  double rate = fabs(s->vp) / s->zp;
+  double I = sp > 0 ? rate * s->p.particle_diameter * sqrt(s->rho / sp) : NAN;
+  double *r = rec->rows + rec->nrec * DEM_NCOLS;
+  r[0] = (rec->h0 - s->zp) / rec->h0;
+  r[1] = sp * 1e-6;
+  r[2] = sb * 1e-6;
+  r[3] = e;
+  r[4] = K;
+  r[5] = K / rec->k0;
+  r[6] = S0;
+  r[7] = (double)s->n;
+  r[8] = (double)s->broken;
+  r[9] = Z;
+  r[10] = Zm;
+  r[11] = s->ncontacts ? s->sum_fc / (double)s->ncontacts : 0;
+  r[12] = s->max_fc;
+  r[13] = dem_kinetic_energy(s);
+  r[14] = dem_unbalanced_ratio(s);
+  r[15] = I;
+  r[16] = s->time - rec->t0;
+  r[17] = (double)(s->cnt.steps - rec->step0);
+  r[18] = s->zp;
+  r[19] = s->e_elastic;
+  rec->nrec++;
+}
+
+static pc_status write_records(dem_scene *s, pc_store *st, const char *group, const records *rec)
+{
+  char path[512];
+  snprintf(path, sizeof path, "%s/records", group);
+  (void)s;
+  return pc_store_write_table(st, path, DEM_NCOLS, dem_record_columns, dem_record_units, (size_t)rec->nrec, rec->rows);
+}
+
+/* Particle snapshot and size distribution under group/snapshots/sKK and
+ * group/psd/sKK. Allocation here is outside the time step (between steps,
+ * at a handful of chosen stresses). */
+static pc_status write_snapshot(dem_scene *s, pc_store *st, const char *group, int k, double strain)
+{
+  pc_ctx *ctx = s->ctx;
+  long n = s->n, m = 0;
+  for (long i = 0; i < n; i++)
+    for (long q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++)
+      if (s->fn[q] > 0) m++;
+  size_t bytes = (size_t)(n * 6 + n * 2 + m + 4) * sizeof(double) + (size_t)(2 * m + n + 2) * sizeof(long);
+  double *buf = pc_malloc(ctx, bytes);
+  if (!buf) return PC_ERR_NOMEM;
+  double *pos = buf, *vel = pos + 3 * n, *rad = vel + 3 * n, *fmx = rad + n, *cf = fmx + n;
+  long *pairs = (long *)(cf + m + 1), *ids = pairs + 2 * m + 1;
+  double A = DEM_PI * s->Rc * s->Rc;
+  for (long i = 0; i < n; i++) {
+    pos[3 * i] = s->x[i], pos[3 * i + 1] = s->y[i], pos[3 * i + 2] = s->z[i];
+    vel[3 * i] = s->vx[i], vel[3 * i + 1] = s->vy[i], vel[3 * i + 2] = s->vz[i];
+    rad[i] = s->r[i];
+    ids[i] = s->id[i];
+    /* largest normal contact force, walls included (recomputed from overlaps) */
+    double f = 0, d;
+    if ((d = s->r[i] - s->z[i]) > 0 && s->kw_per_r * s->r[i] * d > f) f = s->kw_per_r * s->r[i] * d;
+    if ((d = s->z[i] + s->r[i] - s->zp) > 0 && s->kw_per_r * s->r[i] * d > f) f = s->kw_per_r * s->r[i] * d;
+    double rho = sqrt(s->x[i] * s->x[i] + s->y[i] * s->y[i]);
+    if ((d = rho + s->r[i] - s->Rc) > 0 && s->kw_per_r * s->r[i] * d > f) f = s->kw_per_r * s->r[i] * d;
+    fmx[i] = f;
+  }
+  long c = 0;
+  for (long i = 0; i < n; i++)
+    for (long q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++)
+      if (s->fn[q] > 0) {
+        long j = s->nbr_j[q];
+        pairs[2 * c] = i, pairs[2 * c + 1] = j;
+        cf[c] = s->fn[q];
+        if (s->fn[q] > fmx[i]) fmx[i] = s->fn[q];
+        if (s->fn[q] > fmx[j]) fmx[j] = s->fn[q];
+        c++;
+      }
+  char g[512], p[600];
+  snprintf(g, sizeof g, "%s/snapshots/s%02d", group, k);
+  pc_status r = pc_store_group(st, g);
+  static const char *const xyz[] = {"x", "y", "z"}, *const vxyz[] = {"vx", "vy", "vz"};
+  static const char *const mu[] = {"m", "m", "m"}, *const vu[] = {"m/s", "m/s", "m/s"};
+  if (r == PC_OK) snprintf(p, sizeof p, "%s/positions", g), r = pc_store_write_table(st, p, 3, xyz, mu, (size_t)n, pos);
+  if (r == PC_OK) snprintf(p, sizeof p, "%s/velocities", g), r = pc_store_write_table(st, p, 3, vxyz, vu, (size_t)n, vel);
+  if (r == PC_OK) snprintf(p, sizeof p, "%s/radius", g), r = pc_store_write_doubles(st, p, "m", (size_t)n, rad);
+  if (r == PC_OK) snprintf(p, sizeof p, "%s/max_contact_force", g), r = pc_store_write_doubles(st, p, "N", (size_t)n, fmx);
+  if (r == PC_OK) snprintf(p, sizeof p, "%s/id", g), r = pc_store_write_longs(st, p, (size_t)n, ids);
+  if (r == PC_OK) snprintf(p, sizeof p, "%s/contacts", g), r = pc_store_write_longs(st, p, (size_t)(2 * m), pairs);
+  if (r == PC_OK) snprintf(p, sizeof p, "%s/contact_force", g), r = pc_store_write_doubles(st, p, "N", (size_t)m, cf);
+  if (r == PC_OK) r = pc_store_attr_double(st, g, "stress_platen_Pa", s->wall_f[DEM_WALL_PLATEN] / A);
+  if (r == PC_OK) r = pc_store_attr_double(st, g, "strain", strain);
+  if (r == PC_OK) r = pc_store_attr_long(st, g, "particles", n);
+  if (r == PC_OK) r = pc_store_attr_long(st, g, "contacts", m);
+  if (r == PC_OK) r = pc_store_attr_double(st, g, "platen_z_m", s->zp);
+  if (r == PC_OK) r = pc_store_attr_double(st, g, "cell_radius_m", s->Rc);
+  /* PSD: diameters ascending with the mass fraction passing (finer or equal) */
+  if (r == PC_OK) {
+    double *d = pos; /* reuse: n diameters + n x 2 table fits in pos/vel */
+    for (long i = 0; i < n; i++) d[i] = 2.0 * s->r[i];
+    for (long i = 1; i < n; i++) { /* insertion sort: n is small at snapshot time relative to a run */
+      double v = d[i];
+      long q = i - 1;
+      while (q >= 0 && d[q] > v) d[q + 1] = d[q], q--;
+      d[q + 1] = v;
+    }
+    double tot = 0;
+    for (long i = 0; i < n; i++) tot += d[i] * d[i] * d[i];
+    double *t = vel, acc = 0;
+    for (long i = 0; i < n; i++) {
+      acc += d[i] * d[i] * d[i];
+      t[2 * i] = d[i], t[2 * i + 1] = acc / tot;
+    }
+    static const char *const pc[] = {"diameter_m", "passing_mass_fraction"}, *const pu[] = {"m", ""};
+    snprintf(p, sizeof p, "%s/psd/s%02d", group, k);
+    r = pc_store_write_table(st, p, 2, pc, pu, (size_t)n, t);
+    if (r == PC_OK) r = pc_store_attr_double(st, p, "stress_platen_Pa", s->wall_f[DEM_WALL_PLATEN] / A);
+  }
+  pc_free(ctx, buf, bytes);
+  return r;
+}
+
+static pc_status write_params(pc_store *st, const char *group, const dem_params *p, const char *cfg_text)
+{
+  char g[512];
+  snprintf(g, sizeof g, "%s/params", group);
+  PC_TRY(pc_store_group(st, g));
+  struct { const char *k; double v; } d[] = {
+      {"seed", (double)p->seed}, {"cell_diameter_m", p->cell_diameter}, {"cell_height_m", p->cell_height},
+      {"particle_diameter_m", p->particle_diameter}, {"particle_count", (double)dem_params_count(p)},
+      {"particle_density_kg_m3", p->particle_density}, {"void_ratio_target", p->void_ratio},
+      {"size_spread", p->size_spread}, {"youngs_modulus_Pa", p->youngs_modulus}, {"poisson_ratio", p->poisson_ratio},
+      {"friction", p->friction}, {"wall_stiffness_Pa", p->wall_stiffness},
+      {"wall_shear_stiffness_Pa", p->wall_shear_stiffness}, {"wall_friction", p->wall_friction},
+      {"damping_local", p->damping_local}, {"gravity_m_s2", p->gravity}, {"safety_factor", p->safety_factor},
+      {"time_step_s", p->time_step}, {"pack_friction", p->pack_friction},
+      {"pack_growth_steps", (double)p->pack_growth_steps}, {"pack_gravity_factor", p->pack_gravity_factor},
+      {"pack_ke_tol", p->pack_ke_tol}, {"pack_ubf_tol", p->pack_ubf_tol}, {"pack_max_steps", (double)p->pack_max_steps},
+      {"loading_velocity_m_s", p->loading_velocity}, {"target_stress_Pa", p->target_stress},
+      {"max_strain", p->max_strain}, {"density_scaling", p->density_scaling},
+      {"strain_increment", p->strain_increment}, {"breakage_enabled", p->breakage.enabled},
+      {"breakage_strength_mode", p->breakage.strength_mode}, {"breakage_sigma0_Pa", p->breakage.sigma0},
+      {"breakage_d_ref_m", p->breakage.d_ref}, {"breakage_weibull_m", p->breakage.weibull_m},
+      {"breakage_check_every", (double)p->breakage.check_every}, {"breakage_min_diameter_m", p->breakage.min_diameter},
+      {"breakage_fines", p->breakage.fines}, {"breakage_ubf_tol", p->breakage.ubf_tol},
+      {"breakage_max_cycles", (double)p->breakage.max_cycles}};
+  for (size_t i = 0; i < sizeof d / sizeof d[0]; i++) PC_TRY(pc_store_attr_double(st, g, d[i].k, d[i].v));
+  PC_TRY(pc_store_attr_str(st, g, "breakage_scheme", p->breakage.scheme));
+  if (p->snapshot_stresses.n > 0) {
+    char sp[600];
+    snprintf(sp, sizeof sp, "%s/snapshot_stresses", g);
+    PC_TRY(pc_store_write_doubles(st, sp, "Pa", (size_t)p->snapshot_stresses.n, p->snapshot_stresses.v));
+  }
+  if (cfg_text) {
+    char tp[600];
+    snprintf(tp, sizeof tp, "%s/params_text", group);
+    PC_TRY(pc_store_write_text(st, tp, cfg_text));
+  }
+  return PC_OK;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* Loading: the platen moves down until the target stress or strain. */
+static pc_status load(dem_scene *s, records *rec, pc_store *st, const char *group, dem_progress_fn cb, void *ud,
+                      double wall0, dem_summary *sum)
+{
+  const dem_params *p = &s->p;
+  double A = DEM_PI * s->Rc * s->Rc;
+  double snaps[PC_LIST_MAX];
+  int nsnap = p->snapshot_stresses.n, next_snap = 0;
+  memcpy(snaps, p->snapshot_stresses.v, sizeof(double) * (size_t)nsnap);
+  qsort(snaps, (size_t)nsnap, sizeof(double), cmp_double);
+  while (next_snap < nsnap && snaps[next_snap] <= 0) next_snap++; /* 0: no snapshot at rest here */
+  int brk = p->breakage.enabled;
+  long check_every = p->breakage.check_every > 0 ? p->breakage.check_every : 1;
+  s->vp = -p->loading_velocity;
+  double next_rec = p->strain_increment;
+  record_row(s, rec);
+  long k = 0;
+  for (;;) {
+    PC_TRY(dem_step(s));
+    k++;
+    if (brk && k % check_every == 0) {
+      int nb = 0;
+      PC_TRY(dem_frm_check(s, &nb));
+    }
+    double strain = (rec->h0 - s->zp) / rec->h0;
+    double sp = s->wall_f[DEM_WALL_PLATEN] / A;
+    if (sp > 1e3 && fabs(s->vp) > 0) {
+      double I = fabs(s->vp) / s->zp * p->particle_diameter * sqrt(s->rho / sp);
+      if (I > sum->max_inertial) sum->max_inertial = I;
+    }
+    int done = sp >= p->target_stress || strain >= p->max_strain;
+    while (next_snap < nsnap && sp >= snaps[next_snap]) {
+      PC_TRY(write_snapshot(s, st, group, next_snap, strain));
+      next_snap++;
+    }
+    if (strain >= next_rec || done) {
+      record_row(s, rec);
+      while (next_rec <= strain) next_rec += p->strain_increment;
+      if (cb && cb(ud, "loading", strain, sp, p->target_stress, pc_now() - wall0))
+        return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted at strain %.4f, stress %.4g MPa", strain, sp * 1e-6);
+      if (pc_ctx_interrupted(s->ctx))
+        return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted at strain %.4f, stress %.4g MPa", strain, sp * 1e-6);
+    }
+    if (done) break;
+  }
+  return PC_OK;
+}
+
+pc_status dem_run_to_store(pc_ctx *ctx, const dem_params *p, pc_store *st, const char *group, const char *cfg_text,
+                           dem_progress_fn cb, void *cb_ud, dem_summary *sum)
+{
+  double wall0 = pc_now();
+  memset(sum, 0, sizeof *sum);
+  dem_scene *s = NULL;
+  records rec;
+  memset(&rec, 0, sizeof rec);
+  dem_pack_info pk;
+  memset(&pk, 0, sizeof pk);
+  pc_status r = pc_store_group(st, group);
+  if (r == PC_OK) r = write_params(st, group, p, cfg_text);
+  if (r != PC_OK) return r;
+  r = dem_scene_create(ctx, p, &s);
+  if (r != PC_OK) goto out;
+  rec.cap = (long)ceil(p->max_strain / p->strain_increment) + 16;
+  rec.rows = pc_calloc(ctx, (size_t)rec.cap * DEM_NCOLS, sizeof(double));
+  if (!rec.rows) {
+    r = PC_ERR_NOMEM;
+    goto out;
+  }
+  if (cb && cb(cb_ud, "preparing", 0, 0, p->target_stress, 0)) {
+    r = pc_raise(ctx, PC_ERR_INTERRUPTED, "interrupted before preparation");
+    goto out;
+  }
+  r = dem_pack_prepare(s, &pk);
+  sum->steps_prep = s->cnt.steps;
+  sum->e0 = pk.e0;
+  sum->h0 = pk.h0;
+  if (r != PC_OK) goto out;
+  /* Loading material state; density scaling, when asked, only from here. */
+  s->mu = p->friction;
+  s->g = p->gravity;
+  s->alpha = p->damping_local;
+  if (p->density_scaling != 1.0) {
+    s->rho = p->particle_density * p->density_scaling;
+    for (long i = 0; i < s->n; i++) dem_particle_set_radius(s, i, s->r_final[i]);
+    s->f_valid = 0;
+  }
+  dem_scene_refresh_sizes(s);
+  if (p->time_step > 0 && p->time_step > s->dt_crit) {
+    r = pc_raise(ctx, PC_ERR_INVALID, "time.step %.4g s is above the critical step %.4g s", p->time_step, s->dt_crit);
+    goto out;
+  }
+  rec.h0 = s->zp;
+  rec.t0 = s->time;
+  rec.step0 = s->cnt.steps;
+  double tl0 = pc_now();
+  r = load(s, &rec, st, group, cb, cb_ud, wall0, sum);
+  double tl = pc_now() - tl0;
+  sum->steps_load = s->cnt.steps - rec.step0;
+  if (tl > 0) sum->particle_steps_per_s = (double)s->n * (double)sum->steps_load / tl;
+out:;
+  pc_status r0 = r;
+  char msg[PC_MSG_MAX];
+  snprintf(msg, sizeof msg, "%s", ctx->msg);
+  sum->wall_s = pc_now() - wall0;
+  sum->failed = r != PC_OK;
+  if (s) {
+    double A = DEM_PI * s->Rc * s->Rc;
+    sum->particles = s->n;
+    sum->broken = s->broken;
+    sum->nbr_builds = s->cnt.nbr_builds;
+    sum->dt = s->dt;
+    sum->dt_critical = s->dt_crit;
+    sum->final_stress = s->wall_f[DEM_WALL_PLATEN] / A;
+    sum->final_strain = rec.h0 > 0 ? (rec.h0 - s->zp) / rec.h0 : 0;
+    sum->t_detect = s->cnt.detect.total;
+    sum->t_force = s->cnt.force.total;
+    sum->t_integrate = s->cnt.integrate.total;
+  }
+  sum->records = rec.nrec;
+  /* Write whatever was recorded, even after a failure. */
+  pc_status w = PC_OK;
+  if (rec.nrec > 0) w = write_records(s, st, group, &rec);
+  struct { const char *k; double v; } a[] = {
+      {"e0", sum->e0}, {"h0_m", sum->h0}, {"steps_prep", (double)sum->steps_prep},
+      {"steps_load", (double)sum->steps_load}, {"steps", (double)(sum->steps_prep + sum->steps_load)},
+      {"particles", (double)sum->particles}, {"broken", (double)sum->broken}, {"dt", sum->dt},
+      {"dt_critical", sum->dt_critical}, {"safety_factor", p->safety_factor},
+      {"density_scaling", p->density_scaling}, {"final_stress_Pa", sum->final_stress},
+      {"final_strain", sum->final_strain}, {"max_inertial_number", sum->max_inertial},
+      {"nbr_builds", (double)sum->nbr_builds}, {"nbr_regrow", s ? (double)s->cnt.nbr_regrow : 0},
+      {"pack_unsettled_stages", s ? (double)s->pack_unsettled : 0}, {"pack_sigma0_Pa", pk.sigma0},
+      {"time_detect_s", sum->t_detect}, {"time_force_s", sum->t_force}, {"time_integrate_s", sum->t_integrate},
+      {"particle_steps_per_s", sum->particle_steps_per_s}, {"wall_time_s", sum->wall_s}};
+  for (size_t i = 0; i < sizeof a / sizeof a[0] && w == PC_OK; i++) w = pc_store_attr_double(st, group, a[i].k, a[i].v);
+  if (w == PC_OK) {
+    char status[PC_MSG_MAX + 16];
+    if (r0 == PC_OK)
+      snprintf(status, sizeof status, "complete");
+    else if (r0 == PC_ERR_INTERRUPTED)
+      snprintf(status, sizeof status, "incomplete: interrupted");
+    else
+      snprintf(status, sizeof status, "failed: %s", msg);
+    w = pc_store_attr_str(st, group, "status", status);
+    if (w == PC_OK && r0 != PC_OK) w = pc_store_attr_str(st, group, "status_code", pc_status_name(r0));
+  }
+  pc_free(ctx, rec.rows, (size_t)rec.cap * DEM_NCOLS * sizeof(double));
+  dem_scene_destroy(&s);
+  if (r0 != PC_OK) {
+    /* keep the run's own message in ctx (a store write may have replaced it) */
+    pc_raise_at(ctx, r0, ctx->file, ctx->line, "%s", msg);
+    return r0;
+  }
+  return w;
+}
+
+pc_status dem_write_xdmf(pc_ctx *ctx, const char *h5_path, const char *group, const char *xmf_path)
+{
+  pc_store *st = NULL;
+  PC_TRY(pc_store_open(ctx, h5_path, PC_STORE_READ, &st));
+  char g[512];
+  snprintf(g, sizeof g, "%s/snapshots", group);
+  char **names = NULL;
+  int nn = 0;
+  if (!pc_store_exists(st, g)) {
+    pc_store_close(&st);
+    return PC_OK; /* no snapshots, no sidecar */
+  }
+  pc_status r = pc_store_list(st, g, &names, &nn);
+  if (r != PC_OK) {
+    pc_store_close(&st);
+    return r;
+  }
+  FILE *f = fopen(xmf_path, "w");
+  if (!f) {
+    pc_store_free_names(st, names, nn);
+    pc_store_close(&st);
+    return pc_raise(ctx, PC_ERR_IO, "cannot write %s", xmf_path);
+  }
+  const char *base = strrchr(h5_path, '/');
+  base = base ? base + 1 : h5_path;
+  fprintf(f, "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n <Domain>\n");
+  fprintf(f, "  <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+  for (int k = 0; k < nn && r == PC_OK; k++) {
+    char sg[700];
+    snprintf(sg, sizeof sg, "%s/%s", g, names[k]);
+    long np = 0, nc = 0;
+    double stress = 0;
+    r = pc_store_get_attr_long(st, sg, "particles", &np);
+    if (r == PC_OK) r = pc_store_get_attr_long(st, sg, "contacts", &nc);
+    if (r == PC_OK) r = pc_store_get_attr_double(st, sg, "stress_platen_Pa", &stress);
+    if (r != PC_OK) break;
+    fprintf(f, "   <Grid Name=\"%s\" GridType=\"Collection\" CollectionType=\"Spatial\">\n", names[k]);
+    fprintf(f, "    <Time Value=\"%.6g\"/>\n", stress * 1e-6);
+    /* particles: one vertex each */
+    fprintf(f, "    <Grid Name=\"particles\" GridType=\"Uniform\">\n");
+    fprintf(f, "     <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%ld\" NodesPerElement=\"1\"/>\n", np);
+    fprintf(f, "     <Geometry GeometryType=\"XYZ\">\n      <DataItem Dimensions=\"%ld 3\" NumberType=\"Float\" "
+               "Precision=\"8\" Format=\"HDF\">%s:%s/positions</DataItem>\n     </Geometry>\n", np, base, sg);
+    const char *sc[][2] = {{"radius", "radius"}, {"max_contact_force", "max_contact_force"}};
+    for (int q = 0; q < 2; q++)
+      fprintf(f, "     <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n      <DataItem Dimensions=\"%ld\" "
+                 "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:%s/%s</DataItem>\n     </Attribute>\n",
+              sc[q][0], np, base, sg, sc[q][1]);
+    fprintf(f, "     <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n      <DataItem "
+               "Dimensions=\"%ld 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:%s/velocities</DataItem>\n"
+               "     </Attribute>\n", np, base, sg);
+    fprintf(f, "    </Grid>\n");
+    /* contact network: one 2-node polyline per contact, on the same points */
+    if (nc > 0) {
+      fprintf(f, "    <Grid Name=\"contacts\" GridType=\"Uniform\">\n");
+      fprintf(f, "     <Topology TopologyType=\"Polyline\" NumberOfElements=\"%ld\" NodesPerElement=\"2\">\n"
+                 "      <DataItem Dimensions=\"%ld\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">%s:%s/contacts</DataItem>\n"
+                 "     </Topology>\n", nc, 2 * nc, base, sg);
+      fprintf(f, "     <Geometry GeometryType=\"XYZ\">\n      <DataItem Dimensions=\"%ld 3\" NumberType=\"Float\" "
+                 "Precision=\"8\" Format=\"HDF\">%s:%s/positions</DataItem>\n     </Geometry>\n", np, base, sg);
+      fprintf(f, "     <Attribute Name=\"normal_force\" AttributeType=\"Scalar\" Center=\"Cell\">\n      <DataItem "
+                 "Dimensions=\"%ld\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:%s/contact_force</DataItem>\n"
+                 "     </Attribute>\n", nc, base, sg);
+      fprintf(f, "    </Grid>\n");
+    }
+    fprintf(f, "   </Grid>\n");
+  }
+  fprintf(f, "  </Grid>\n </Domain>\n</Xdmf>\n");
+  int bad = fclose(f) != 0;
+  pc_store_free_names(st, names, nn);
+  pc_store_close(&st);
+  if (r != PC_OK) return r;
+  if (bad) return pc_raise(ctx, PC_ERR_IO, "error writing %s", xmf_path);
+  return PC_OK;
+}
