@@ -32,10 +32,11 @@ expect check-extra-arg 2 "unexpected argument" -- "$P" check a.yaml b.yaml
 expect check-missing-file 2 "nonexistent.yaml" -- "$P" check "$S/nonexistent.yaml"
 expect version 0 "SUNDIALS" -- "$P" --version
 
-# The help lists exactly the commands that have a source file, and every one of them.
+# The help lists exactly the commands defined in cli/cmd_*.c (their `.name = "..."`), and
+# every one of them: nothing absent, no stub listed.
 listed=$("$P" --help | awk '/^commands:/{f=1;next} /^$/{f=0} f{print $1}' | sort)
-present=$(cd "$S/cli" && ls cmd_*.c | sed 's/^cmd_//; s/\.c$//; s/_/-/g' | sort)
-if [ "$listed" = "$present" ]; then pass=$((pass + 1)); else
+present=$(cat "$S"/cli/cmd_*.c | sed -n 's/^ *\.name *= *"\([^"]*\)".*/\1/p' | sort)
+if [ -n "$listed" ] && [ "$listed" = "$present" ]; then pass=$((pass + 1)); else
   fail=$((fail + 1)); echo "FAIL help-lists-commands: listed [$listed] vs sources [$present]"; fi
 # Every listed command answers --help with its usage line.
 for c in $listed; do
