@@ -230,12 +230,12 @@ int cpl_model_eval(const cpl_model *m, int phase, double t, const double *y, cpl
   ev->perm = ev->eq.permeability;
   if (extra != 0) {
     /* Kozeny-Carman correction for compaction beyond the response's equilibrium:
-     * e = e_eq - (1 + e_eq)/(1 - strain_eq) * extra. */
+     * de = (1 + e_eq)/(1 - strain_eq) * extra (exact for small de), saturating. */
     double e_eq = ev->eq.void_ratio;
-    double e = e_eq - (1 + e_eq) / fmax(1 - ev->eq.strain, 1e-3) * extra;
-    const double emin = 0.01, h = 0.002;
-    double de = (e - emin) / h;
-    e = de > 40 ? e : emin + h * log1p(exp(de));
+    double de = (1 + e_eq) / fmax(1 - ev->eq.strain, 1e-3) * extra;
+    /* the extra compaction saturates at a cemented-pack floor e = 0.1 */
+    const double efl = fmin(0.1, 0.5 * e_eq);
+    double e = efl + (e_eq - efl) * exp(-de / (e_eq - efl));
     ev->perm *= (e * e * e / (1 + e)) / (e_eq * e_eq * e_eq / (1 + e_eq));
   }
   ev->perm = fmax(0.0, ev->perm);
