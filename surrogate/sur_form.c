@@ -162,15 +162,18 @@ pc_status sur_fit_curve(pc_ctx *ctx, const sur_form *form, double e0, double sig
   int biters = 0;
   pc_status st = PC_OK;
   pc_ctx local;
-  pc_ctx_init(&local);
-  local.alloc = ctx->alloc;
-  local.alloc_ud = ctx->alloc_ud;
+  sur_ctx_child(&local, ctx);
   for (int s = 0; s < ns; s++) {
     double th[SUR_MAX_PARAM], cov[SUR_MAX_PARAM * SUR_MAX_PARAM], cost;
     int it = 0;
     memcpy(th, starts[s], sizeof th);
     /* failed starts are expected (a bad guess); only all failing is an error */
-    if (sur_gsl_nlfit(&local, n, p, curve_resid, &d, th, cov, &cost, &it) != PC_OK) continue;
+    pc_status fs = sur_gsl_nlfit(&local, n, p, curve_resid, &d, th, cov, &cost, &it);
+    if (fs == PC_ERR_NOMEM) {
+      st = pc_raise(ctx, PC_ERR_NOMEM, "curve fit: %s", local.msg);
+      goto done;
+    }
+    if (fs != PC_OK) continue;
     if (cost < best) {
       best = cost;
       memcpy(bth, th, sizeof th);

@@ -55,6 +55,11 @@ void sur_gsl_lower_solve(size_t n, const double *l, double *b);
 /* Quantile of Student's t with dof degrees of freedom. */
 double sur_gsl_t_quantile(double p, double dof);
 
+/* A scratch context for work whose failures are expected (a bad start, a
+ * candidate that cannot be fitted): its messages stay in it, its allocations go
+ * through `parent` (counting and failure injection included). */
+void sur_ctx_child(pc_ctx *child, pc_ctx *parent);
+
 /* The context a dataset was created with (sur_readstore.c raises into it). */
 pc_ctx *sur_dataset_ctx(const sur_dataset *ds);
 

@@ -156,9 +156,7 @@ static double gp_try(pc_ctx *ctx, const gp_state *g, const double *ys, const dou
       l[i * n + j] = l[j * n + i] = k;
     }
   pc_ctx quiet;
-  pc_ctx_init(&quiet);
-  quiet.alloc = ctx->alloc;
-  quiet.alloc_ud = ctx->alloc_ud;
+  sur_ctx_child(&quiet, ctx);
   if (sur_gsl_cholesky(&quiet, n, l) != PC_OK) return INFINITY; /* a non-SPD candidate is skipped */
   memcpy(alpha, ys, n * sizeof(double));
   sur_gsl_chol_solve(n, l, alpha);

@@ -16,6 +16,23 @@ int sur_band_of(double s)
   return b;
 }
 
+static void *child_alloc(void *ud, void *ptr, size_t old_size, size_t new_size)
+{
+  pc_ctx *parent = ud;
+  if (new_size == 0) {
+    pc_free(parent, ptr, old_size);
+    return NULL;
+  }
+  return pc_realloc(parent, ptr, old_size, new_size);
+}
+
+void sur_ctx_child(pc_ctx *child, pc_ctx *parent)
+{
+  pc_ctx_init(child);
+  child->alloc = child_alloc;
+  child->alloc_ud = parent;
+}
+
 void sur_fit_defaults(sur_fit_params *p)
 {
   memset(p, 0, sizeof *p);
@@ -288,7 +305,10 @@ static pc_status fit_targets(pc_ctx *ctx, const sur_interp_type *it, const fit_w
     }
     pc_status st = it->fit(ctx, w->dim, w->nf, xs, ys, &states[j]);
     if (st != PC_OK) {
-      for (int k = 0; k < j; k++) it->destroy(ctx, states[k]);
+      for (int k = 0; k < j; k++) {
+        it->destroy(ctx, states[k]);
+        states[k] = NULL;
+      }
       return st;
     }
   }
@@ -545,9 +565,7 @@ pc_status sur_fit(pc_ctx *ctx, const sur_dataset *ds, const sur_fit_params *pp, 
   m->chosen = -1;
   for (int fi = 0; fi < nforms; fi++) {
     pc_ctx trial;
-    pc_ctx_init(&trial);
-    trial.alloc = ctx->alloc;
-    trial.alloc_ud = ctx->alloc_ud;
+    sur_ctx_child(&trial, ctx);
     pc_status fs = fit_all_curves(&trial, ds, &w, forms[fi], T);
     for (int ii = 0; ii < nits && m->nrows < SUR_MAX_ROWS; ii++) {
       sur_err_row *row = &m->rows[m->nrows++];

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-/* pc-test-cases: out_of_domain consistency recovers_truth auto_choice two_threads pack_roundtrip store_roundtrip read_grid_store read_runner_store */
+/* pc-test-cases: out_of_domain consistency recovers_truth auto_choice two_threads pack_roundtrip store_roundtrip read_grid_store read_runner_store refine_spread alloc_failures */
 
 static const double hold_d[] = {0.5e-3}, hold_s[] = {75e6};
 
@@ -443,6 +443,76 @@ static int read_runner_store(void)
   return PC_TEST_RESULT;
 }
 
+static int refine_spread(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  sur_model *m = make_model(&ctx, "mcdowell", "gp");
+  CHECK(m != NULL, "model");
+  if (!m) return PC_TEST_RESULT;
+  sur_point pts[5];
+  double err[5];
+  int n = 0;
+  CHECK(sur_model_refine(&ctx, m, 30e6, 5, pts, err, &n) == PC_OK, "refine: %s", ctx.msg);
+  CHECK(n == 5, "%d proposals", n);
+  for (int i = 0; i < n; i++) {
+    CHECK(pts[i].diameter >= 0.3e-3 * (1 - 1e-12) && pts[i].diameter <= 0.73e-3 * (1 + 1e-12), "inside the grid (d)");
+    CHECK(pts[i].sigma0 >= 30e6 * (1 - 1e-12) && pts[i].sigma0 <= 150e6 * (1 + 1e-12), "inside the grid (sigma0)");
+    if (i) CHECK(err[i] <= err[i - 1], "largest first");
+    sur_answer a;
+    CHECK(sur_query(m, &pts[i], 30e6, &a) == PC_OK && a.k_ratio_err == err[i], "err is the query's 1-sigma");
+    for (int j = 0; j < i; j++) {
+      double dd = log(pts[i].diameter / pts[j].diameter) / log(0.73 / 0.3);
+      double ds = log(pts[i].sigma0 / pts[j].sigma0) / log(150.0 / 30.0);
+      CHECK(dd * dd + ds * ds >= 0.2 * 0.2 * 0.999, "picks %d and %d apart", i, j);
+    }
+  }
+  CHECK(sur_model_refine(&ctx, m, 80e6, 5, pts, err, &n) == PC_ERR_OUT_OF_DOMAIN, "stress beyond the data");
+  sur_model_destroy(&m);
+  return PC_TEST_RESULT;
+}
+
+/* The n-th allocation fails, for every n the fit makes: a clean error (or
+ * success) every time, nothing leaked (the sanitizer build checks leaks). */
+static int alloc_failures(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  sur_dataset *ds = NULL;
+  CHECK(sur_dataset_create(&ctx, &ds) == PC_OK, "dataset");
+  sur_synth_params p;
+  sur_synth_defaults(&p);
+  p.nd = 3;
+  p.ns = 2;
+  p.nseeds = 2;
+  p.nrec = 12;
+  CHECK(sur_synth_grid(&ctx, ds, &p) == PC_OK, "synth");
+  sur_fit_params fp;
+  sur_fit_defaults(&fp);
+  fp.form = "mcdowell";
+  fp.interp = "loglin";
+  fp.fine_n = 5;
+  sur_model *m = NULL;
+  long before = ctx.alloc_count;
+  CHECK(sur_fit(&ctx, ds, &fp, &m) == PC_OK, "fit: %s", ctx.msg);
+  long total = ctx.alloc_count - before;
+  sur_model_destroy(&m);
+  int nomem = 0;
+  for (long k = 1; k <= total + 1; k++) {
+    pc_ctx_clear(&ctx);
+    ctx.alloc_fail_at = k;
+    pc_status s = sur_fit(&ctx, ds, &fp, &m);
+    ctx.alloc_fail_at = 0;
+    CHECK(s == PC_OK || s == PC_ERR_NOMEM, "allocation %ld: %s", k, pc_status_name(s));
+    CHECK((s == PC_OK) == (m != NULL), "model only on success");
+    if (s == PC_ERR_NOMEM) nomem++;
+    sur_model_destroy(&m);
+  }
+  CHECK(nomem >= 1, "some failures seen (%d of %ld)", nomem, total);
+  sur_dataset_destroy(&ds);
+  return PC_TEST_RESULT;
+}
+
 int main(int argc, char **argv)
 {
   static const pc_test_case cases[] = {{"out_of_domain", out_of_domain}, {"consistency", consistency},
@@ -450,6 +520,8 @@ int main(int argc, char **argv)
                                        {"two_threads", two_threads},     {"pack_roundtrip", pack_roundtrip},
                                        {"store_roundtrip", store_roundtrip},
                                        {"read_grid_store", read_grid_store},
-                                       {"read_runner_store", read_runner_store}};
+                                       {"read_runner_store", read_runner_store},
+                                       {"refine_spread", refine_spread},
+                                       {"alloc_failures", alloc_failures}};
   return pc_test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
