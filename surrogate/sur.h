@@ -51,6 +51,7 @@ typedef struct {
 
 typedef struct sur_dataset sur_dataset;
 
+/* ctx receives every error of the dataset's functions and must outlive it. */
 pc_status sur_dataset_create(pc_ctx *ctx, sur_dataset **out);
 /* NULL and *ds == NULL are no-ops; clears *ds. */
 void sur_dataset_destroy(sur_dataset **ds);
@@ -148,6 +149,11 @@ typedef struct {
 } sur_fit_params;
 void sur_fit_defaults(sur_fit_params *p);
 
+/* Fit the model to the dataset's curves (not held out). ctx receives the error
+ * and gives the allocation hook; it need not outlive the model. Statuses:
+ * PC_ERR_INVALID (fewer than 2 grid points, unknown form/interpolator names),
+ * PC_ERR_NUMERIC (no candidate could be fitted), PC_ERR_NOMEM. The dataset is
+ * only read (borrowed for the call). */
 pc_status sur_fit(pc_ctx *ctx, const sur_dataset *ds, const sur_fit_params *p, sur_model **out);
 /* NULL and *m == NULL are no-ops; clears *m. */
 void sur_model_destroy(sur_model **m);

@@ -68,7 +68,8 @@ pc_ctx *sur_dataset_ctx(const sur_dataset *ds);
 #define SUR_MAX_ROWS 16
 
 struct sur_model {
-  pc_ctx *ctx;                 /* the context it was created with (destroy frees through it) */
+  pc_alloc_fn alloc;           /* allocation hook of the creating context: destroy frees */
+  void *alloc_ud;              /* through it, so that context need not outlive the model */
   const sur_form *form;
   const sur_interp_type *interp;
   int nt;                      /* targets: e0, theta[np], gamma */

@@ -44,7 +44,8 @@ pc_status sur_model_alloc(pc_ctx *ctx, sur_model **out)
 {
   sur_model *m = pc_calloc(ctx, 1, sizeof *m);
   if (!m) return PC_ERR_NOMEM;
-  m->ctx = ctx;
+  m->alloc = ctx->alloc;
+  m->alloc_ud = ctx->alloc_ud;
   *out = m;
   return PC_OK;
 }
@@ -53,8 +54,12 @@ void sur_model_destroy(sur_model **mp)
 {
   if (!mp || !*mp) return;
   sur_model *m = *mp;
-  pc_free(m->ctx, m->node, m->nnodes * (size_t)m->nt * 2 * sizeof(double));
-  pc_free(m->ctx, m, sizeof *m);
+  pc_ctx c;
+  pc_ctx_init(&c);
+  c.alloc = m->alloc;
+  c.alloc_ud = m->alloc_ud;
+  pc_free(&c, m->node, m->nnodes * (size_t)m->nt * 2 * sizeof(double));
+  pc_free(&c, m, sizeof *m);
   *mp = NULL;
 }
 
