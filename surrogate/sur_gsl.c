@@ -10,13 +10,18 @@
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_multifit_nlinear.h>
 #include <math.h>
+#include <pthread.h>
 #include <string.h>
+
+static void gsl_handler_off(void) { gsl_set_error_handler_off(); }
 
 void sur_gsl_init(void)
 {
-  /* Process-wide GSL setting, not state of ours: setting it again is harmless
-   * and every thread sets the same value. */
-  gsl_set_error_handler_off();
+  /* A process-wide GSL setting (not state of ours), made once: fits running
+   * in several threads at once do not race on GSL's handler pointer. Other
+   * modules that turn it off do the same thing. */
+  static pthread_once_t once = PTHREAD_ONCE_INIT;
+  pthread_once(&once, gsl_handler_off);
 }
 
 typedef struct {
