@@ -169,6 +169,7 @@ static int export_dir(pc_cli_env *env, export_opts *o, pc_store *st, const path_
     int werr = ferror(f);
     if (fclose(f) != 0 || werr) {
       fprintf(stderr, "propcond: error: writing %s: %s\n", name, strerror(errno));
+      remove(name); /* no truncated CSV left behind to be mistaken for a table */
       return PC_EXIT_FAILED;
     }
     if (s != PC_OK) {
@@ -272,6 +273,8 @@ static int run_isolated(pc_cli_env *env, const char *file, int (*fn)(pc_cli_env 
       rl.rlim_cur = (rlim_t)mem_limit;
       setrlimit(RLIMIT_AS, &rl);
     }
+#else
+    (void)mem_limit;
 #endif
     int rc = fn(env, arg);
     fflush(NULL);

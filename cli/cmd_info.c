@@ -310,6 +310,8 @@ static int run_isolated(pc_cli_env *env, const char *file, int (*fn)(pc_cli_env 
       rl.rlim_cur = (rlim_t)mem_limit;
       setrlimit(RLIMIT_AS, &rl);
     }
+#else
+    (void)mem_limit;
 #endif
     int rc = fn(env, arg);
     fflush(NULL);

@@ -45,6 +45,8 @@ static herr_t stack_cb(unsigned n, const H5E_error2_t *e, void *ud)
   h5_stack *s = ud;
   if (!e->desc) return 0;
   snprintf(s->detail, sizeof s->detail, "%s", e->desc);
+  for (char *c = s->detail; *c; c++)
+    if (*c == '\n') *c = ' '; /* messages are one line */
   char pat[32];
   snprintf(pat, sizeof pat, "errno = %d,", ENOSPC);
   if (strstr(e->desc, pat) || strstr(e->desc, strerror(ENOSPC))) s->nospace = 1;
@@ -69,11 +71,11 @@ static pc_status h5fail_at(pc_ctx *ctx, const char *srcfile, int line, const cha
   int err = errno;
   read_stack(&s);
   if (s.nospace || err == ENOSPC)
+    /* HDF5's own text here is a long dump of the write call: the errno says it all. */
     return pc_raise_at(ctx, PC_ERR_DISK_FULL, srcfile, line,
-                       "%s: %s failed on '%s': no space left on device%s%s", file, call, obj,
-                       s.detail[0] ? " (HDF5: " : "", s.detail[0] ? ")" : "");
-  return pc_raise_at(ctx, PC_ERR_HDF5, srcfile, line, "%s: %s failed on '%s'%s%s%s", file, call,
-                     obj, s.detail[0] ? ": " : "", s.detail, "");
+                       "%s: %s failed on '%s': no space left on device", file, call, obj);
+  return pc_raise_at(ctx, PC_ERR_HDF5, srcfile, line, "%s: %s failed on '%s'%s%s", file, call, obj,
+                     s.detail[0] ? ": " : "", s.detail);
 }
 #define h5fail(st, call, obj) h5fail_at((st)->ctx, __FILE__, __LINE__, (st)->path, (call), (obj))
 
@@ -81,9 +83,15 @@ static pc_status h5fail_at(pc_ctx *ctx, const char *srcfile, int line, const cha
  * H5Eset_auto2(H5E_DEFAULT) is process-wide library state (per thread in the
  * thread-safe build Debian ships), so it is set again, idempotently, on every
  * call from whichever thread makes it; nothing else in propcond uses HDF5's
- * printing, so turning it off for everyone is harmless. */
+ * printing, so turning it off for everyone is harmless.
+ * H5dont_atexit (also process-wide, effective only before HDF5's first call,
+ * a no-op after): when a file's final flush fails (disk full), HDF5 1.10.8
+ * keeps a half-closed file that its atexit clean-up then dereferences and
+ * crashes on (measured). Without that clean-up the process exits normally;
+ * every store is flushed and closed explicitly anyway. */
 static void enter(void)
 {
+  H5dont_atexit();
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
   errno = 0;
 }

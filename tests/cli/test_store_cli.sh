@@ -109,6 +109,9 @@ fi
 
 # Corrupted copies (deterministic bytes at spread offsets): info and export
 # answer 0, 1 or 2 - never a signal, never a hang past the read timeout.
+# In a sanitizer build, let a SEGV inside (uninstrumented) HDF5 stay a signal,
+# which propcond's parent process reports; ASan still checks propcond's own code.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}handle_segv=0:handle_sigbus=0"
 crashes=0
 for i in $(seq 1 40); do
   off=$(((i * 104729 + i * i * 7919) % size))
@@ -122,6 +125,8 @@ for i in $(seq 1 40); do
       PROPCOND_READ_TIMEOUT=5 timeout 60 "$P" export "$T/bad.h5" --csv "$T/badcsv" >/dev/null 2>"$T/err"
     fi
     rc=$?
+    # A sanitizer build reports memory errors and exits 1: those count too.
+    if grep -qE "ERROR: (Address|Leak)Sanitizer|runtime error:" "$T/err"; then rc=99; fi
     if [ "$rc" -gt 2 ]; then
       crashes=$((crashes + 1))
       echo "  $cmd on a copy corrupted at byte $off: exit $rc: $(head -c 200 "$T/err")"

@@ -1,7 +1,7 @@
 /* test_store.c - the HDF5 store: round trips with odd values, h5dump readability,
  * rejection of foreign/truncated files, crash safety of create/commit, append mode,
  * write failures, and allocation-failure injection without leaks. */
-/* pc-test-cases: roundtrip h5dump_reads bad_files interrupted append copy locked_reader write_failure alloc_failures */
+/* pc-test-cases: roundtrip h5dump_reads bad_files interrupted append copy locked_reader write_failure disk_full alloc_failures */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <hdf5.h>
@@ -539,6 +539,43 @@ static int case_write_failure(void)
   return PC_TEST_RESULT;
 }
 
+/* ENOSPC without root or a full disk: the .partial is a symlink to /dev/full,
+ * where every write fails with ENOSPC (so H5Fcreate itself fails). Run in a
+ * child that leaves through exit(), so HDF5's exit-time clean-up runs too. */
+static int case_disk_full(void)
+{
+  if (access("/dev/full", W_OK) != 0) {
+    fprintf(stderr, "  skip: no writable /dev/full\n");
+    return PC_TEST_RESULT;
+  }
+  char path[256], part[300];
+  scratch(path, sizeof path, "full.h5");
+  snprintf(part, sizeof part, "%s.partial", path);
+  remove_store(path);
+  CHECK(symlink("/dev/full", part) == 0, "symlink: %s", strerror(errno));
+  fflush(NULL);
+  pid_t pid = fork();
+  if (pid == 0) {
+    pc_ctx ctx;
+    pc_ctx_init(&ctx);
+    pc_store *st = NULL;
+    pc_status s = pc_store_create(&ctx, path, &st);
+    if (s == PC_OK) s = pc_store_write_table(st, "/t", 3, COLS, UNITS, 4, TABLE);
+    if (s == PC_OK) s = pc_store_commit(&st);
+    pc_store_close(&st);
+    int ok = s == PC_ERR_DISK_FULL && strstr(ctx.msg, "no space left on device") && strstr(ctx.msg, path);
+    if (!ok) fprintf(stderr, "  child: %s: %s\n", pc_status_name(s), ctx.msg);
+    exit(ok ? 0 : 1);
+  }
+  int wst = 0;
+  waitpid(pid, &wst, 0);
+  CHECK(WIFEXITED(wst) && WEXITSTATUS(wst) == 0, "child: %s %d", WIFEXITED(wst) ? "exit" : "signal",
+        WIFEXITED(wst) ? WEXITSTATUS(wst) : WTERMSIG(wst));
+  CHECK(!file_exists(path), "nothing at the final path");
+  remove_store(path);
+  return PC_TEST_RESULT;
+}
+
 /* Reader scenario for injection: open and read every kind of object. */
 static pc_status read_everything(pc_ctx *ctx, const char *path)
 {
@@ -667,7 +704,8 @@ int main(int argc, char **argv)
       {"bad_files", case_bad_files},         {"interrupted", case_interrupted},
       {"append", case_append},               {"copy", case_copy},
       {"locked_reader", case_locked_reader},
-      {"write_failure", case_write_failure}, {"alloc_failures", case_alloc_failures},
+      {"write_failure", case_write_failure}, {"disk_full", case_disk_full},
+      {"alloc_failures", case_alloc_failures},
   };
   return pc_test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
