@@ -110,6 +110,7 @@ struct dem_scene {
   long nwcontacts;       /* particle-wall contacts, - */
   double e_elastic;      /* elastic energy of all contacts (normal Hertz + walls + tangential), J */
 
+  int pack_forced_growth; /* growth attempts that had to force the last part (stress locked in) */
   int pack_unsettled;    /* preparation stages that hit pack.max_steps before settling */
   int f_valid;           /* f/t hold the forces of the current state (cleared by add/remove) */
   dem_counters cnt;
@@ -170,6 +171,13 @@ typedef struct {
   double e_deposit;      /* void ratio of the loose deposit before compaction, - */
   long steps;            /* steps taken, - */
   double sigma0;         /* platen stress after the final settle, Pa */
+  double growth_friction; /* friction of the growth attempt that was kept, - */
+  int attempts;          /* growth attempts (friction ladder), - */
 } dem_pack_info;
 pc_status dem_pack_prepare(dem_scene *s, dem_pack_info *info);
+
+/* ---- whole run without a store (run.c): tests and thread checks ---- */
+/* *rows: nrows x DEM_NCOLS record rows (allocated through ctx; free with
+ * pc_free(ctx, rows, nrows * DEM_NCOLS * sizeof(double)), kept on failure). */
+pc_status dem_run_records(pc_ctx *ctx, const dem_params *p, double **rows, long *nrows, dem_summary *sum);
 #endif

@@ -99,64 +99,96 @@ static pc_status settle(dem_scene *s, const char *what, long *steps)
   return PC_OK;
 }
 
-pc_status dem_pack_prepare(dem_scene *s, dem_pack_info *info)
+/* One attempt at growth friction mu_g. *sank is set when the pack settled
+ * more than 0.01 in void ratio below the target (not jammed at e0). */
+static pc_status attempt(dem_scene *s, double mu_g, dem_pack_info *info, long *steps, int *sank)
 {
   const dem_params *p = &s->p;
   long N = dem_params_count(p);
   double A = DEM_PI * s->Rc * s->Rc;
-  long steps = 0;
+  /* start from an empty cell (a retry discards the previous attempt) */
+  s->n = 0;
+  s->npairs = 0;
+  s->nbr_start[0] = 0;
+  s->nbr_dirty = 1;
+  s->f_valid = 0;
   s->zp = p->cell_height;
   s->vp = 0;
   PC_TRY(place_cloud(s, N, p->cell_height, 0.5));
-  /* 1. grow to full size in the closed cell with the preparation friction:
-   * the cell volume and N fix the void ratio; the friction decides how much
-   * stress the grown pack locks in (low friction: little). */
-  s->mu = p->pack_friction;
+  /* 1. grow to full size in the closed cell with the growth friction: the
+   * cell volume and N fix the void ratio; the friction decides whether the
+   * grown pack is jammed there (too low: it sinks under gravity). */
+  s->mu = mu_g;
   s->g = p->gravity * p->pack_gravity_factor;
   s->alpha = p->damping_local;
   /* Radii grow by 1/(2 growth_steps) of full size per step, but only while
-   * the mean overlap is under GROW_OVERLAP of the pairs' radius sum: free particles
-   * grow fast, a jammed cloud waits until it has rearranged. */
+   * the mean overlap is under GROW_OVERLAP of the pairs' radius sum: free
+   * particles grow fast, a jammed cloud waits until it has rearranged. After
+   * 20 x growth_steps the growth goes on regardless (the pack is jammed below
+   * full size: it locks in stress, which is recorded as the initial stress). */
   double f = 0.5, df = 0.5 / (double)p->pack_growth_steps;
-  long k = 0;
+  long k = 0, patient = 20 * p->pack_growth_steps;
   while (f < 1.0) {
-    if (!s->f_valid || s->mean_overlap < GROW_OVERLAP) {
+    if (!s->f_valid || s->mean_overlap < GROW_OVERLAP || k > patient) {
       f = f + df < 1.0 ? f + df : 1.0;
       for (long i = 0; i < s->n; i++) s->r[i] = f * s->r_final[i];
     }
     PC_TRY(dem_step(s));
-    steps++;
-    if (++k > 50 * p->pack_growth_steps)
-      return pc_raise(s->ctx, PC_ERR_NUMERIC,
-                      "radius growth stalled at %.4f of full size after %ld steps: the cell cannot "
-                      "hold the pack at e0 = %g without compressing it; raise the void ratio or lower pack.friction",
-                      f, 50 * p->pack_growth_steps, p->void_ratio);
-    if ((k & 1023) == 0 && pc_ctx_interrupted(s->ctx))
+    (*steps)++;
+    if ((++k & 1023) == 0 && pc_ctx_interrupted(s->ctx))
       return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted during radius growth");
   }
-  pc_log(s->ctx, PC_LOG_INFO, "pack: grown in %ld steps", k);
+  if (k > patient) {
+    s->pack_forced_growth++;
+    pc_log(s->ctx, PC_LOG_WARN, "pack: the cloud jammed before full size; grown by force (stress locked in)");
+  }
   /* 2. the real friction and gravity, settle */
   s->mu = p->friction;
   s->g = p->gravity;
-  PC_TRY(settle(s, "the pack", &steps));
-  /* 3. platen to the top of the pack: if the pack sank under gravity (it was
-   * not jammed at e0), the platen follows it down and e0 is not reached. */
+  PC_TRY(settle(s, "the pack", steps));
+  /* 3. platen to the top of the pack: if the pack sank under gravity, the
+   * platen follows it down. */
   double top = dem_pack_top(s);
   if (top < s->zp) {
     s->zp = top;
-    PC_TRY(settle(s, "the pack under the lowered platen", &steps));
+    PC_TRY(settle(s, "the pack under the lowered platen", steps));
   }
   info->h0 = s->zp;
   info->e0 = A * s->zp / dem_solid_volume(s) - 1.0;
+  info->sigma0 = s->wall_f[DEM_WALL_PLATEN] / A;
+  info->growth_friction = mu_g;
+  *sank = info->e0 < p->void_ratio - 0.01;
+  pc_log(s->ctx, PC_LOG_INFO, "pack: growth friction %g: e0 = %.4f, platen stress %.4g Pa", mu_g, info->e0,
+         info->sigma0);
+  return PC_OK;
+}
+
+pc_status dem_pack_prepare(dem_scene *s, dem_pack_info *info)
+{
+  const dem_params *p = &s->p;
+  /* Growth friction ladder: start at pack.friction; a pack that sank below
+   * the target was not jammed there, so retry with more friction (which
+   * jams a looser pack). Deterministic: the RNG stream continues. */
+  static const double ladder[] = {0.0, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0};
+  long steps = 0;
+  int sank = 0, tries = 0;
+  double mu = p->pack_friction;
+  for (;;) {
+    PC_TRY(attempt(s, mu, info, &steps, &sank));
+    tries++;
+    if (!sank) break;
+    size_t q = 0;
+    while (q < sizeof ladder / sizeof ladder[0] && ladder[q] <= mu) q++;
+    if (q == sizeof ladder / sizeof ladder[0]) break;
+    mu = ladder[q];
+  }
   info->e_deposit = info->e0;
   info->steps = steps;
-  info->sigma0 = s->wall_f[DEM_WALL_PLATEN] / A;
-  pc_log(s->ctx, PC_LOG_INFO, "pack: e0 = %.4f after %ld steps, platen stress %.4g Pa", info->e0, steps,
-         info->sigma0);
+  info->attempts = tries;
   if (fabs(info->e0 - p->void_ratio) > 0.01)
     return pc_raise(s->ctx, PC_ERR_INVALID,
-                    "the pack reached e0 = %.4f, not the target %.4f: it was not jammed at the target and sank; "
-                    "raise pack.friction (now %g) or the target void ratio",
-                    info->e0, p->void_ratio, p->pack_friction);
+                    "the pack reached e0 = %.4f, not the target %.4f, after %d growth attempts (friction up to %g): "
+                    "this cell cannot hold a pack that loose; lower the target void ratio",
+                    info->e0, p->void_ratio, tries, mu);
   return PC_OK;
 }

@@ -253,7 +253,7 @@ static pc_status load(dem_scene *s, records *rec, pc_store *st, const char *grou
     }
     int done = sp >= p->target_stress || strain >= p->max_strain;
     while (next_snap < nsnap && sp >= snaps[next_snap]) {
-      PC_TRY(write_snapshot(s, st, group, next_snap, strain));
+      if (st) PC_TRY(write_snapshot(s, st, group, next_snap, strain));
       next_snap++;
     }
     if (strain >= next_rec || done) {
@@ -269,8 +269,10 @@ static pc_status load(dem_scene *s, records *rec, pc_store *st, const char *grou
   return PC_OK;
 }
 
-pc_status dem_run_to_store(pc_ctx *ctx, const dem_params *p, pc_store *st, const char *group, const char *cfg_text,
-                           dem_progress_fn cb, void *cb_ud, dem_summary *sum)
+/* The whole run; st may be NULL (nothing written: tests, threads). When rows
+ * is given it receives the records (caller frees nrows*DEM_NCOLS doubles). */
+static pc_status run_core(pc_ctx *ctx, const dem_params *p, pc_store *st, const char *group, const char *cfg_text,
+                          dem_progress_fn cb, void *cb_ud, dem_summary *sum, double **rows, long *nrows)
 {
   double wall0 = pc_now();
   memset(sum, 0, sizeof *sum);
@@ -279,8 +281,9 @@ pc_status dem_run_to_store(pc_ctx *ctx, const dem_params *p, pc_store *st, const
   memset(&rec, 0, sizeof rec);
   dem_pack_info pk;
   memset(&pk, 0, sizeof pk);
-  pc_status r = pc_store_group(st, group);
-  if (r == PC_OK) r = write_params(st, group, p, cfg_text);
+  pc_status r = PC_OK;
+  if (st) r = pc_store_group(st, group);
+  if (st && r == PC_OK) r = write_params(st, group, p, cfg_text);
   if (r != PC_OK) return r;
   r = dem_scene_create(ctx, p, &s);
   if (r != PC_OK) goto out;
@@ -343,6 +346,18 @@ out:;
   sum->records = rec.nrec;
   /* Write whatever was recorded, even after a failure. */
   pc_status w = PC_OK;
+  if (!st) {
+    if (rows && rec.rows && rec.nrec > 0) {
+      /* shrink to what was recorded so the caller frees exactly nrows rows */
+      double *t = pc_realloc(ctx, rec.rows, (size_t)rec.cap * DEM_NCOLS * sizeof(double),
+                             (size_t)rec.nrec * DEM_NCOLS * sizeof(double));
+      if (t) *rows = t, *nrows = rec.nrec, rec.rows = NULL;
+    }
+    pc_free(ctx, rec.rows, (size_t)rec.cap * DEM_NCOLS * sizeof(double));
+    dem_scene_destroy(&s);
+    if (r0 != PC_OK) pc_raise_at(ctx, r0, ctx->file, ctx->line, "%s", msg);
+    return r0;
+  }
   if (rec.nrec > 0) w = write_records(s, st, group, &rec);
   struct { const char *k; double v; } a[] = {
       {"e0", sum->e0}, {"h0_m", sum->h0}, {"steps_prep", (double)sum->steps_prep},
@@ -353,6 +368,8 @@ out:;
       {"final_strain", sum->final_strain}, {"max_inertial_number", sum->max_inertial},
       {"nbr_builds", (double)sum->nbr_builds}, {"nbr_regrow", s ? (double)s->cnt.nbr_regrow : 0},
       {"pack_unsettled_stages", s ? (double)s->pack_unsettled : 0}, {"pack_sigma0_Pa", pk.sigma0},
+      {"pack_growth_friction", pk.growth_friction}, {"pack_attempts", (double)pk.attempts},
+      {"pack_forced_growth", s ? (double)s->pack_forced_growth : 0},
       {"time_detect_s", sum->t_detect}, {"time_force_s", sum->t_force}, {"time_integrate_s", sum->t_integrate},
       {"particle_steps_per_s", sum->particle_steps_per_s}, {"wall_time_s", sum->wall_s}};
   for (size_t i = 0; i < sizeof a / sizeof a[0] && w == PC_OK; i++) w = pc_store_attr_double(st, group, a[i].k, a[i].v);
@@ -375,6 +392,19 @@ out:;
     return r0;
   }
   return w;
+}
+
+pc_status dem_run_to_store(pc_ctx *ctx, const dem_params *p, pc_store *st, const char *group, const char *cfg_text,
+                           dem_progress_fn cb, void *cb_ud, dem_summary *sum)
+{
+  if (!st) return pc_raise(ctx, PC_ERR_INVALID, "dem_run_to_store: no store");
+  return run_core(ctx, p, st, group, cfg_text, cb, cb_ud, sum, NULL, NULL);
+}
+
+pc_status dem_run_records(pc_ctx *ctx, const dem_params *p, double **rows, long *nrows, dem_summary *sum)
+{
+  *rows = NULL, *nrows = 0;
+  return run_core(ctx, p, NULL, "", NULL, NULL, NULL, sum, rows, nrows);
 }
 
 pc_status dem_write_xdmf(pc_ctx *ctx, const char *h5_path, const char *group, const char *xmf_path)

@@ -165,7 +165,10 @@ void dem_particles_remove(dem_scene *s, long i)
       long lo = a2 < b2 ? a2 : b2, hi = a2 < b2 ? b2 : a2;
       long q = cur[lo]++;
       s->nbr_j2[q] = hi;
-      for (int c = 0; c < 3; c++) s->ft2[c][q] = s->ft[c][k];
+      /* ft is the force on the row's (lower-index) particle: flip it when the
+       * moved particle changes the pair's order */
+      double sg = a2 < b2 ? 1.0 : -1.0;
+      for (int c = 0; c < 3; c++) s->ft2[c][q] = sg * s->ft[c][k];
       s->dn2[q] = s->dn[k];
       s->fn2[q] = s->fn[k];
     }
