@@ -32,7 +32,7 @@ schedule:
 mechanisms:
   poroelastic: {on: true, tau: 10 d}          # A = biot (1-2 nu)/(1-nu); tau assumed
   thermal: {on: true, tau: 30 d, factor: 0.5} # geometry factor in [0, 1], middle; tau assumed
-  creep: {on: true, tau_r: 10 min, tau_c: 1 h, c: 0.03, recover: 0.3}  # C_alpha/C_c 0.01-0.03 (granular soils)
+  creep: {on: true, tau_r: 10 min, tau_c: 1 h, c: 0.03, recover: 1}  # C_alpha/C_c 0.01-0.03 (granular soils); recover < 1: hysteresis (slow at loose rtol)
   corrosion:                                  # Charles' law, lifetime ~ stress^-n, Arrhenius
     on: true
     t_ref: 60 s          # a strength test lasts about a minute: lifetime at grain stress = strength

@@ -146,7 +146,7 @@ void cpl_model_defaults(cpl_model_params *p)
   p->creep_tau_r = 600;
   p->creep_tau_c = 3600;
   p->creep_c = 0.03;
-  p->creep_recover = 0.3;
+  p->creep_recover = 1.0; /* < 1 (hysteresis) is supported but costly for BDF at loose rtol: docs */
   p->sc_t_ref = 60;
   p->sc_T_ref = 293.15;
   p->sc_beta = 1.0;
@@ -243,6 +243,17 @@ int cpl_model_eval(const cpl_model *m, int phase, double t, const double *y, cpl
   return isfinite(ev->cond) ? 0 : -1;
 }
 
+/* f(d) = d for d >= 0 (loading: exact, so closed forms hold), slope r for
+ * d <= -dl (unloading), the slope linear in between: C1. A plain kink at d = 0
+ * makes BDF chatter while a state tracks a slowly moving target (measured:
+ * 60,000 steps instead of 600 at rtol 1e-5). */
+static double ramp(double d, double r, double dl)
+{
+  if (d >= 0) return d;
+  if (d > -dl) return d + (1 - r) * d * d / (2 * dl);
+  return -0.5 * dl * (1 + r) + r * (d + dl);
+}
+
 static int model_rhs(double t, const double *y, double *f, void *ud)
 {
   cpl_model *m = ud;
@@ -258,8 +269,9 @@ static int model_rhs(double t, const double *y, double *f, void *ud)
   if ((k = m->idx[CPL_MECH_PORO]) >= 0) f[k] = (ph->p_fluid / MPA - y[k]) / p->tau_p;
   if ((k = m->idx[CPL_MECH_THERMAL]) >= 0) f[k] = (ph->T_fluid - p->T_res - y[k]) / p->tau_T;
   if ((k = m->idx[CPL_MECH_CREEP]) >= 0) {
-    double d = ev.eq.strain - y[k];
-    f[k] = (d >= 0 ? d : p->creep_recover * d) / p->creep_tau_r;
+    /* loading: relax fully; unloading: only the recoverable fraction r (the
+     * switch is C1 over 1e-4 of strain, see ramp) */
+    f[k] = ramp(ev.eq.strain - y[k], p->creep_recover, 1e-4) / p->creep_tau_r;
     double C = p->creep_c * ev.eq.strain;
     f[k + 1] = C > 1e-14 ? C / p->creep_tau_c * exp(-fmax(y[k + 1], 0.0) / C) : 0;
   }
@@ -279,7 +291,7 @@ static int model_rhs(double t, const double *y, double *f, void *ud)
   }
   if ((k = m->idx[CPL_MECH_EMBED]) >= 0) {
     double target = p->emb_factor * cpl_hertz_embedment(p, &m->pp, ev.stress) * 1e6;
-    f[k] = fmax(0.0, target - y[k]) / p->emb_tau; /* plastic: no recovery on unloading */
+    f[k] = ramp(target - y[k], 0.0, 1e-2) / p->emb_tau; /* plastic: no recovery on unloading */
   }
   if ((k = m->idx[CPL_MECH_DISSOLVE]) >= 0) {
     double dr = p->ps_d_ref / m->pp.diameter;
