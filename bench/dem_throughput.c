@@ -1,0 +1,67 @@
+/* dem_throughput.c - DEM engine throughput: particle-steps per second and the
+ * time split (contact detection, forces, integration) for the reference scene
+ * (460 spheres) and packs of about 5,000 and 50,000 spheres in wider cells.
+ * Each pack is prepared (radius growth in the closed cell), then loaded by the
+ * platen for a fixed number of steps; only those loading steps are timed.
+ *   build-dem/bench/dem_throughput [steps]        (default 5000)
+ * Figures and the machine they came from: docs/performance.md. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "dem_internal.h"
+
+static int bench(const char *name, double cell_d, double cell_h, long steps)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  ctx.verbosity = PC_LOG_ERROR;
+  dem_params p;
+  dem_params_default(&p);
+  p.cell_diameter = cell_d;
+  p.cell_height = cell_h;
+  /* big packs: keep the preparation short; the timing is of loading steps */
+  p.pack_growth_steps = 4000;
+  p.pack_max_steps = 4000;
+  dem_scene *s = NULL;
+  if (dem_scene_create(&ctx, &p, &s) != PC_OK) {
+    fprintf(stderr, "%s: %s\n", name, ctx.msg);
+    return 1;
+  }
+  double t0 = pc_now();
+  dem_pack_info in;
+  pc_status st = dem_pack_prepare(s, &in);
+  double tprep = pc_now() - t0;
+  if (st != PC_OK) fprintf(stderr, "%s: preparation: %s (timing the loading anyway)\n", name, ctx.msg);
+  s->mu = p.friction;
+  s->g = p.gravity;
+  s->vp = -p.loading_velocity;
+  dem_counters c0 = s->cnt;
+  double t1 = pc_now();
+  if (dem_steps(s, steps) != PC_OK) {
+    fprintf(stderr, "%s: %s\n", name, ctx.msg);
+    dem_scene_destroy(&s);
+    return 1;
+  }
+  double tl = pc_now() - t1;
+  double det = s->cnt.detect.total - c0.detect.total, frc = s->cnt.force.total - c0.force.total;
+  double itg = s->cnt.integrate.total - c0.integrate.total;
+  printf("| %-9s | %7ld | %6.2f x %4.2f mm | %6ld | %8.2f | %10.3g | %5.1f %% | %5.1f %% | %5.1f %% | %4ld | %6.1f |\n",
+         name, s->n, cell_d * 1e3, cell_h * 1e3, steps, tl, (double)s->n * (double)steps / tl, 100 * det / tl,
+         100 * frc / tl, 100 * itg / tl, s->cnt.nbr_builds - c0.nbr_builds, tprep);
+  dem_scene_destroy(&s);
+  return 0;
+}
+
+int main(int argc, char **argv)
+{
+  long steps = argc > 1 ? atol(argv[1]) : 5000;
+  printf("| scene     |       N |  cell D x H       |  steps | loading s | particle-steps/s | detect | forces | integr. | builds | prep s |\n");
+  printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  int bad = 0;
+  bad |= bench("reference", 10e-3, 2e-3, steps);
+  /* same height, wider cells: N scales with the area */
+  bad |= bench("5k", 10e-3 * sqrt(5000.0 / 460.0), 2e-3, steps);
+  bad |= bench("50k", 10e-3 * sqrt(50000.0 / 460.0), 2e-3, steps / 5 > 0 ? steps / 5 : 1);
+  return bad;
+}
