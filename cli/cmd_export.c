@@ -47,7 +47,8 @@ static pc_status add_path(path_list *l, const char *p)
 
 static void free_paths(path_list *l)
 {
-  for (int i = 0; i < l->n; i++) pc_free(l->ctx, l->v[i], strlen(l->v[i]) + 1);
+  for (int i = 0; i < l->n; i++)
+    pc_free(l->ctx, l->v[i], strlen(l->v[i]) + 1);
   pc_free(l->ctx, l->v, (size_t)l->cap * sizeof *l->v);
 }
 
@@ -65,8 +66,10 @@ static pc_status find_tables(pc_store *st, const char *group, path_list *out, in
     pc_store_objinfo in;
     s = pc_store_stat(st, child, &in);
     if (s != PC_OK) break;
-    if (in.type == PC_STORE_OBJ_GROUP) s = find_tables(st, child, out, depth + 1);
-    else if (in.is_table) s = add_path(out, child);
+    if (in.type == PC_STORE_OBJ_GROUP)
+      s = find_tables(st, child, out, depth + 1);
+    else if (in.is_table)
+      s = add_path(out, child);
   }
   pc_store_free_names(st, names, n);
   return s;
@@ -101,7 +104,8 @@ static pc_status write_csv(pc_store *st, pc_ctx *ctx, const char *path, FILE *f)
   }
   fputc('\n', f);
   for (size_t i = 0; i < nr; i++) {
-    for (int j = 0; j < nc; j++) fprintf(f, j ? ",%.10g" : "%.10g", d[i * (size_t)nc + (size_t)j]);
+    for (int j = 0; j < nc; j++)
+      fprintf(f, j ? ",%.10g" : "%.10g", d[i * (size_t)nc + (size_t)j]);
     fputc('\n', f);
   }
   size_t cells = nr * (size_t)nc;
@@ -113,7 +117,8 @@ static pc_status write_csv(pc_store *st, pc_ctx *ctx, const char *path, FILE *f)
 /* DIR/<path without the leading '/', other '/' -> '_'>.csv */
 static int csv_name(const char *dir, const char *path, char *buf, size_t cap)
 {
-  while (*path == '/') path++;
+  while (*path == '/')
+    path++;
   int n = snprintf(buf, cap, "%s/%s.csv", dir, path);
   if (n < 0 || (size_t)n >= cap) return -1;
   for (char *c = buf + strlen(dir) + 1; *c; c++)
@@ -141,9 +146,12 @@ static int mkdir_p(const char *dir)
 
 static void list_tables(FILE *out, const path_list *l)
 {
-  if (l->n == 0) fprintf(out, "propcond: the store holds no tables\n");
-  else fprintf(out, "propcond: tables in the store:");
-  for (int i = 0; i < l->n; i++) fprintf(out, " %s", l->v[i]);
+  if (l->n == 0)
+    fprintf(out, "propcond: the store holds no tables\n");
+  else
+    fprintf(out, "propcond: tables in the store:");
+  for (int i = 0; i < l->n; i++)
+    fprintf(out, " %s", l->v[i]);
   if (l->n) fputc('\n', out);
 }
 
@@ -205,8 +213,9 @@ static int do_export(pc_cli_env *env, void *vopts)
   const char *pick = o->table;
   if (!pick && strcmp(o->csv, "-") == 0) {
     if (pc_store_get_attr_str(st, "/", "pc_main_table", &main_table) != PC_OK) {
-      fprintf(stderr, "propcond export: %s names no main table (root attribute pc_main_table); pick one with "
-                      "--table PATH\n",
+      fprintf(stderr,
+              "propcond export: %s names no main table (root attribute pc_main_table); pick one with "
+              "--table PATH\n",
               file);
       list_tables(stderr, &tables);
       rc = PC_EXIT_USAGE;
@@ -222,7 +231,8 @@ static int do_export(pc_cli_env *env, void *vopts)
       rc = PC_EXIT_USAGE;
       goto done;
     }
-    for (int i = 0; i < tables.n; i++) pc_free(env->ctx, tables.v[i], strlen(tables.v[i]) + 1);
+    for (int i = 0; i < tables.n; i++)
+      pc_free(env->ctx, tables.v[i], strlen(tables.v[i]) + 1);
     tables.n = 0;
     if (add_path(&tables, pick) != PC_OK) {
       rc = pc_cli_fail(env, "export");
@@ -269,7 +279,8 @@ static int run_isolated(pc_cli_env *env, const char *file, int (*fn)(pc_cli_env 
     /* A corrupt length makes HDF5 allocate and fill gigabytes; a cap on the
      * address space turns that into a failed allocation (an HDF5 error). */
     struct rlimit rl;
-    if (mem_limit && getrlimit(RLIMIT_AS, &rl) == 0 && (rl.rlim_cur == RLIM_INFINITY || rl.rlim_cur > mem_limit)) {
+    if (mem_limit && getrlimit(RLIMIT_AS, &rl) == 0 &&
+        (rl.rlim_cur == RLIM_INFINITY || rl.rlim_cur > mem_limit)) {
       rl.rlim_cur = (rlim_t)mem_limit;
       setrlimit(RLIMIT_AS, &rl);
     }
@@ -294,10 +305,12 @@ static int run_isolated(pc_cli_env *env, const char *file, int (*fn)(pc_cli_env 
     return PC_EXIT_FAILED;
   }
   if (sig == SIGALRM)
-    fprintf(stderr, "propcond: error: %s: gave up after %u s reading it: the file is corrupt or unusually large\n",
+    fprintf(stderr,
+            "propcond: error: %s: gave up after %u s reading it: the file is corrupt or unusually large\n",
             file, timeout_s);
   else
-    fprintf(stderr, "propcond: error: %s: the HDF5 library crashed reading it (signal %d, %s): the file is corrupt\n",
+    fprintf(stderr,
+            "propcond: error: %s: the HDF5 library crashed reading it (signal %d, %s): the file is corrupt\n",
             file, sig, strsignal(sig));
   return PC_EXIT_USAGE;
 }
@@ -307,7 +320,8 @@ static int run_export(pc_cli_env *env, void *vopts)
   export_opts *o = vopts;
   /* export holds one table at a time in memory: allow half the machine. */
   long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
-  unsigned long long half = pages > 0 && psize > 0 ? (unsigned long long)pages * (unsigned long long)psize / 2 : 0;
+  unsigned long long half =
+      pages > 0 && psize > 0 ? (unsigned long long)pages * (unsigned long long)psize / 2 : 0;
   return run_isolated(env, o->common.pos[0], do_export, vopts, 0, half);
 }
 

@@ -45,7 +45,8 @@ static char *attr_text(info_walk *w, const char *obj, const char *name)
 static void print_value(const char *v, int all)
 {
   size_t n = strlen(v);
-  for (size_t i = 0; i < n && (all || i < VALUE_CAP); i++) putchar(v[i] == '\n' ? ' ' : v[i]);
+  for (size_t i = 0; i < n && (all || i < VALUE_CAP); i++)
+    putchar(v[i] == '\n' ? ' ' : v[i]);
   if (!all && n > VALUE_CAP) printf("... (%zu chars)", n);
 }
 
@@ -63,8 +64,10 @@ static void print_attrs(info_walk *w, const char *path, int indent, int is_table
     if (is_table && (strcmp(names[i], "columns") == 0 || strcmp(names[i], "units") == 0)) continue;
     char *v = attr_text(w, path, names[i]);
     printf("%*s@%s = ", indent, "", names[i]);
-    if (v) print_value(v, w->all);
-    else printf("(unreadable)");
+    if (v)
+      print_value(v, w->all);
+    else
+      printf("(unreadable)");
     putchar('\n');
     free_text(w->ctx, v);
   }
@@ -110,7 +113,8 @@ static void print_dataset(info_walk *w, const char *path, const char *name, cons
     char *t = NULL;
     if (pc_store_read_text(w->st, path, &t) == PC_OK) {
       size_t lines = 0;
-      for (const char *c = t; *c; c++) lines += *c == '\n';
+      for (const char *c = t; *c; c++)
+        lines += *c == '\n';
       printf("text, %zu bytes, %zu lines\n", strlen(t), lines);
       free_text(w->ctx, t);
     } else {
@@ -119,9 +123,12 @@ static void print_dataset(info_walk *w, const char *path, const char *name, cons
     }
   } else {
     printf("%s", dt[in->dtype]);
-    if (in->rank < 0) printf(" (rank > %d)", PC_STORE_MAX_RANK);
-    else if (in->rank == 0) printf(" scalar");
-    for (int i = 0; i < in->rank; i++) printf("%s%zu", i ? " x " : " [", in->dims[i]);
+    if (in->rank < 0)
+      printf(" (rank > %d)", PC_STORE_MAX_RANK);
+    else if (in->rank == 0)
+      printf(" scalar");
+    for (int i = 0; i < in->rank; i++)
+      printf("%s%zu", i ? " x " : " [", in->dims[i]);
     if (in->rank > 0) printf("]");
     putchar('\n');
   }
@@ -201,9 +208,12 @@ static void count_points(info_walk *w)
     }
     if (pc_store_get_attr_str(w->st, p, "status", &s) != PC_OK && pc_store_exists(w->st, r))
       pc_store_get_attr_str(w->st, r, "status", &s);
-    if (s && strcmp(s, "complete") == 0) complete++;
-    else if (s && strncmp(s, "failed", 6) == 0) failed++;
-    else incomplete++;
+    if (s && strcmp(s, "complete") == 0)
+      complete++;
+    else if (s && strncmp(s, "failed", 6) == 0)
+      failed++;
+    else
+      incomplete++;
     free_text(w->ctx, s);
   }
   pc_store_free_names(w->st, names, n);
@@ -223,7 +233,8 @@ static void print_summary(info_walk *w, const char *file)
 {
   char *kind = attr_text(w, "/", "pc_kind");
   char *ver = attr_text(w, "/", "pc_format_version");
-  printf("%s: propcond store, format version %s, kind %s\n", file, ver ? ver : "?", kind ? kind : "(not set)");
+  printf("%s: propcond store, format version %s, kind %s\n", file, ver ? ver : "?",
+         kind ? kind : "(not set)");
   free_text(w->ctx, kind);
   free_text(w->ctx, ver);
   print_field(w, "main:", "/", "pc_main_table");
@@ -269,8 +280,8 @@ static int do_info(pc_cli_env *env, void *vopts)
     struct stat sb;
     snprintf(part, sizeof part, "%s.partial", file);
     if (s == PC_ERR_IO && stat(part, &sb) == 0)
-      fprintf(stderr, "propcond: %s exists: the run did not finish (propcond info %s shows what it holds)\n", part,
-              part);
+      fprintf(stderr, "propcond: %s exists: the run did not finish (propcond info %s shows what it holds)\n",
+              part, part);
     return PC_EXIT_USAGE;
   }
   info_walk w = {st, env->ctx, o->all, 0};
@@ -306,7 +317,8 @@ static int run_isolated(pc_cli_env *env, const char *file, int (*fn)(pc_cli_env 
     /* A corrupt length makes HDF5 allocate and fill gigabytes; a cap on the
      * address space turns that into a failed allocation (an HDF5 error). */
     struct rlimit rl;
-    if (mem_limit && getrlimit(RLIMIT_AS, &rl) == 0 && (rl.rlim_cur == RLIM_INFINITY || rl.rlim_cur > mem_limit)) {
+    if (mem_limit && getrlimit(RLIMIT_AS, &rl) == 0 &&
+        (rl.rlim_cur == RLIM_INFINITY || rl.rlim_cur > mem_limit)) {
       rl.rlim_cur = (rlim_t)mem_limit;
       setrlimit(RLIMIT_AS, &rl);
     }
@@ -331,10 +343,12 @@ static int run_isolated(pc_cli_env *env, const char *file, int (*fn)(pc_cli_env 
     return PC_EXIT_FAILED;
   }
   if (sig == SIGALRM)
-    fprintf(stderr, "propcond: error: %s: gave up after %u s reading it: the file is corrupt or unusually large\n",
+    fprintf(stderr,
+            "propcond: error: %s: gave up after %u s reading it: the file is corrupt or unusually large\n",
             file, timeout_s);
   else
-    fprintf(stderr, "propcond: error: %s: the HDF5 library crashed reading it (signal %d, %s): the file is corrupt\n",
+    fprintf(stderr,
+            "propcond: error: %s: the HDF5 library crashed reading it (signal %d, %s): the file is corrupt\n",
             file, sig, strsignal(sig));
   return PC_EXIT_USAGE;
 }

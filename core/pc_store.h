@@ -10,7 +10,10 @@
  * <path> that looks complete. Stores opened for append (grids) are written in
  * place and flushed after each point; completeness is an attribute written last.
  * HDF5's automatic error printing is off; every negative return becomes
- * PC_ERR_HDF5 (or PC_ERR_DISK_FULL when errno says ENOSPC) naming the call. */
+ * PC_ERR_HDF5 (or PC_ERR_DISK_FULL when errno says ENOSPC) naming the call.
+ * Process-wide HDF5 settings made here (idempotent): H5Eset_auto2 off, and
+ * H5dont_atexit (see store.c). Threads: one store handle per thread at a time;
+ * HDF5 serialises calls internally. */
 #ifndef PC_STORE_H
 #define PC_STORE_H
 #include <stddef.h>

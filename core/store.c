@@ -17,15 +17,15 @@
 
 #include "pc_buildinfo.h"
 
-#define PC_FORMAT_NAME "propcond-store"
+#define PC_FORMAT_NAME    "propcond-store"
 #define PC_FORMAT_VERSION 1L
 
 struct pc_store {
   pc_ctx *ctx;
   hid_t file;
-  char *path;       /* final path (what the user named) */
-  char *open_path;  /* file actually open: "<path>.partial" for created stores */
-  int created;      /* 1: commit renames open_path onto path */
+  char *path;      /* final path (what the user named) */
+  char *open_path; /* file actually open: "<path>.partial" for created stores */
+  int created;     /* 1: commit renames open_path onto path */
   int writable;
   double start_unix; /* s since the epoch; start_utc of write_runinfo */
 };
@@ -64,16 +64,16 @@ static void read_stack(h5_stack *s)
 
 /* Raise the failure of HDF5 call `call` on object `obj` of `file`. Must run
  * right after the failing call: any later HDF5 call clears the stack. */
-static pc_status h5fail_at(pc_ctx *ctx, const char *srcfile, int line, const char *file,
-                           const char *call, const char *obj)
+static pc_status h5fail_at(pc_ctx *ctx, const char *srcfile, int line, const char *file, const char *call,
+                           const char *obj)
 {
   h5_stack s;
   int err = errno;
   read_stack(&s);
   if (s.nospace || err == ENOSPC)
     /* HDF5's own text here is a long dump of the write call: the errno says it all. */
-    return pc_raise_at(ctx, PC_ERR_DISK_FULL, srcfile, line,
-                       "%s: %s failed on '%s': no space left on device", file, call, obj);
+    return pc_raise_at(ctx, PC_ERR_DISK_FULL, srcfile, line, "%s: %s failed on '%s': no space left on device",
+                       file, call, obj);
   return pc_raise_at(ctx, PC_ERR_HDF5, srcfile, line, "%s: %s failed on '%s'%s%s", file, call, obj,
                      s.detail[0] ? ": " : "", s.detail);
 }
@@ -109,14 +109,30 @@ static void close_id(hid_t id)
 {
   if (id < 0) return;
   switch (H5Iget_type(id)) {
-  case H5I_FILE: H5Fclose(id); break;
-  case H5I_GROUP: H5Gclose(id); break;
-  case H5I_DATASET: H5Dclose(id); break;
-  case H5I_DATASPACE: H5Sclose(id); break;
-  case H5I_DATATYPE: H5Tclose(id); break;
-  case H5I_ATTR: H5Aclose(id); break;
-  case H5I_GENPROP_LST: H5Pclose(id); break;
-  default: H5Oclose(id); break;
+  case H5I_FILE:
+    H5Fclose(id);
+    break;
+  case H5I_GROUP:
+    H5Gclose(id);
+    break;
+  case H5I_DATASET:
+    H5Dclose(id);
+    break;
+  case H5I_DATASPACE:
+    H5Sclose(id);
+    break;
+  case H5I_DATATYPE:
+    H5Tclose(id);
+    break;
+  case H5I_ATTR:
+    H5Aclose(id);
+    break;
+  case H5I_GENPROP_LST:
+    H5Pclose(id);
+    break;
+  default:
+    H5Oclose(id);
+    break;
   }
 }
 
@@ -169,11 +185,10 @@ static int path_exists(pc_store *st, const char *path)
 
 static pc_status check_path(pc_store *st, const char *path, const char *what)
 {
-  if (!path || !*path)
-    return pc_raise(st->ctx, PC_ERR_INVALID, "%s: %s: empty object path", st->path, what);
+  if (!path || !*path) return pc_raise(st->ctx, PC_ERR_INVALID, "%s: %s: empty object path", st->path, what);
   if (strlen(path) >= 1024)
-    return pc_raise(st->ctx, PC_ERR_INVALID, "%s: %s: object path longer than 1023 characters",
-                    st->path, what);
+    return pc_raise(st->ctx, PC_ERR_INVALID, "%s: %s: object path longer than 1023 characters", st->path,
+                    what);
   return PC_OK;
 }
 
@@ -288,8 +303,8 @@ static pc_status check_format(pc_store *st)
   if (s != PC_OK || strcmp(fmt, PC_FORMAT_NAME) != 0) {
     free_str(st->ctx, fmt);
     return pc_raise(st->ctx, PC_ERR_FORMAT,
-                    "%s is an HDF5 file but not a propcond store ('pc_format' is not \"%s\")",
-                    st->path, PC_FORMAT_NAME);
+                    "%s is an HDF5 file but not a propcond store ('pc_format' is not \"%s\")", st->path,
+                    PC_FORMAT_NAME);
   }
   free_str(st->ctx, fmt);
   long ver = 0;
@@ -310,13 +325,12 @@ static pc_status open_existing(pc_store *st, unsigned flags)
   if (stat(st->path, &sb) != 0)
     return pc_raise(st->ctx, PC_ERR_IO, "cannot open %s: %s", st->path, strerror(errno));
   if (!S_ISREG(sb.st_mode))
-    return pc_raise(st->ctx, PC_ERR_FORMAT, "%s is not a regular file, so not a propcond store",
-                    st->path);
+    return pc_raise(st->ctx, PC_ERR_FORMAT, "%s is not a regular file, so not a propcond store", st->path);
   htri_t is = H5Fis_hdf5(st->path);
   if (is <= 0)
     return pc_raise(st->ctx, PC_ERR_FORMAT,
-                    "%s is not an HDF5 file (truncated or foreign): no HDF5 signature found%s",
-                    st->path, sb.st_size == 0 ? " (the file is empty)" : "");
+                    "%s is not an HDF5 file (truncated or foreign): no HDF5 signature found%s", st->path,
+                    sb.st_size == 0 ? " (the file is empty)" : "");
   st->file = H5Fopen(st->path, flags, H5P_DEFAULT);
   if (st->file < 0) {
     h5_stack s;
@@ -408,8 +422,8 @@ pc_status pc_store_commit(pc_store **pst)
   st->file = -1;
   if (s == PC_OK && st->created) {
     if (fsync_path(st->open_path, 0) != 0) {
-      s = pc_raise(st->ctx, errno == ENOSPC ? PC_ERR_DISK_FULL : PC_ERR_IO, "fsync %s: %s",
-                   st->open_path, strerror(errno));
+      s = pc_raise(st->ctx, errno == ENOSPC ? PC_ERR_DISK_FULL : PC_ERR_IO, "fsync %s: %s", st->open_path,
+                   strerror(errno));
     } else if (rename(st->open_path, st->path) != 0) {
       s = pc_raise(st->ctx, PC_ERR_IO, "rename %s -> %s: %s (the results are in the .partial file)",
                    st->open_path, st->path, strerror(errno));
@@ -435,8 +449,14 @@ void pc_store_close(pc_store **pst)
   store_free(st);
 }
 
-const char *pc_store_path(const pc_store *st) { return st ? st->path : NULL; }
-pc_ctx *pc_store_ctx(const pc_store *st) { return st ? st->ctx : NULL; }
+const char *pc_store_path(const pc_store *st)
+{
+  return st ? st->path : NULL;
+}
+pc_ctx *pc_store_ctx(const pc_store *st)
+{
+  return st ? st->ctx : NULL;
+}
 void pc_store_set_start_time(pc_store *st, double unix_s)
 {
   if (st) st->start_unix = unix_s;
@@ -453,8 +473,7 @@ pc_status pc_store_group(pc_store *st, const char *path)
     pc_store_objinfo info;
     PC_TRY(pc_store_stat(st, path, &info));
     if (info.type != PC_STORE_OBJ_GROUP)
-      return pc_raise(st->ctx, PC_ERR_INVALID, "%s: '%s' exists and is not a group", st->path,
-                      path);
+      return pc_raise(st->ctx, PC_ERR_INVALID, "%s: '%s' exists and is not a group", st->path, path);
     return PC_OK;
   }
   hid_t lcpl = lcpl_parents();
@@ -513,7 +532,8 @@ static int name_list_add(name_list *l, const char *name)
 
 static void name_list_free(name_list *l)
 {
-  for (int i = 0; i < l->n; i++) free_str(l->ctx, l->v[i]);
+  for (int i = 0; i < l->n; i++)
+    free_str(l->ctx, l->v[i]);
   pc_free(l->ctx, l->v, (size_t)l->cap * sizeof *l->v);
   l->v = NULL;
   l->n = l->cap = 0;
@@ -528,7 +548,8 @@ static pc_status name_list_give(name_list *l, char ***names, int *n)
     name_list_free(l);
     return PC_ERR_NOMEM;
   }
-  for (int i = 0; i < l->n; i++) out[i] = l->v[i];
+  for (int i = 0; i < l->n; i++)
+    out[i] = l->v[i];
   *names = out;
   *n = l->n;
   pc_free(l->ctx, l->v, (size_t)l->cap * sizeof *l->v);
@@ -568,15 +589,16 @@ pc_status pc_store_list(pc_store *st, const char *group, char ***names, int *n)
 void pc_store_free_names(pc_store *st, char **names, int n)
 {
   if (!st || !names) return;
-  for (int i = 0; i < n; i++) free_str(st->ctx, names[i]);
+  for (int i = 0; i < n; i++)
+    free_str(st->ctx, names[i]);
   pc_free(st->ctx, names, (size_t)(n ? n : 1) * sizeof *names);
 }
 
 /* ---- attributes ------------------------------------------------------------- */
 
 /* Write a scalar (space NULL -> scalar) or array attribute, replacing any. */
-static pc_status write_attr(pc_store *st, const char *obj, const char *name, hid_t ftype,
-                            hid_t mtype, hid_t space, const void *buf)
+static pc_status write_attr(pc_store *st, const char *obj, const char *name, hid_t ftype, hid_t mtype,
+                            hid_t space, const void *buf)
 {
   PC_TRY(check_writable(st, "write attribute"));
   PC_TRY(need_object(st, obj, "write attribute"));
@@ -660,12 +682,14 @@ static pc_status open_attr(pc_store *st, const char *obj, const char *name, hid_
 }
 
 /* Number of elements of a dataspace; -1 for errors. */
-static long long space_npoints(hid_t sp) { return sp < 0 ? -1 : (long long)H5Sget_simple_extent_npoints(sp); }
+static long long space_npoints(hid_t sp)
+{
+  return sp < 0 ? -1 : (long long)H5Sget_simple_extent_npoints(sp);
+}
 
 /* Read every string of an attribute or dataset (vlen or fixed-length) into
  * ctx-allocated copies. `is_attr` picks H5Aread / H5Dread. */
-static pc_status read_strings(pc_store *st, hid_t id, int is_attr, const char *what, char ***out,
-                              int *nout)
+static pc_status read_strings(pc_store *st, hid_t id, int is_attr, const char *what, char ***out, int *nout)
 {
   *out = NULL;
   *nout = 0;
@@ -733,7 +757,8 @@ static pc_status read_strings(pc_store *st, hid_t id, int is_attr, const char *w
       for (long long i = 0; i < n && s == PC_OK; i++) {
         const char *src = buf + (size_t)i * len;
         size_t k = 0;
-        while (k < len && src[k]) k++;
+        while (k < len && src[k])
+          k++;
         v[i] = pc_malloc(ctx, k + 1);
         if (!v[i]) {
           s = PC_ERR_NOMEM;
@@ -741,7 +766,8 @@ static pc_status read_strings(pc_store *st, hid_t id, int is_attr, const char *w
           memcpy(v[i], src, k);
           v[i][k] = '\0';
           /* Space-padded fixed strings (Fortran writers) lose the padding. */
-          while (k > 0 && v[i][k - 1] == ' ' && H5Tget_strpad(ft) == H5T_STR_SPACEPAD) v[i][--k] = '\0';
+          while (k > 0 && v[i][k - 1] == ' ' && H5Tget_strpad(ft) == H5T_STR_SPACEPAD)
+            v[i][--k] = '\0';
         }
       }
     }
@@ -751,7 +777,8 @@ static pc_status read_strings(pc_store *st, hid_t id, int is_attr, const char *w
   }
 done:
   if (s != PC_OK && v) {
-    for (long long i = 0; i < n; i++) free_str(ctx, v[i]);
+    for (long long i = 0; i < n; i++)
+      free_str(ctx, v[i]);
     pc_free(ctx, v, (size_t)(n ? n : 1) * sizeof *v);
     v = NULL;
   }
@@ -768,7 +795,8 @@ done:
 static void free_strings(pc_ctx *ctx, char **v, int n)
 {
   if (!v) return;
-  for (int i = 0; i < n; i++) free_str(ctx, v[i]);
+  for (int i = 0; i < n; i++)
+    free_str(ctx, v[i]);
   pc_free(ctx, v, (size_t)(n ? n : 1) * sizeof *v);
 }
 
@@ -785,8 +813,8 @@ pc_status pc_store_get_attr_str(pc_store *st, const char *obj, const char *name,
   if (s != PC_OK) return s;
   if (n != 1) {
     free_strings(st->ctx, v, n);
-    return pc_raise(st->ctx, PC_ERR_FORMAT, "%s: attribute '%s' of '%s' holds %d strings, not one",
-                    st->path, name, obj, n);
+    return pc_raise(st->ctx, PC_ERR_FORMAT, "%s: attribute '%s' of '%s' holds %d strings, not one", st->path,
+                    name, obj, n);
   }
   *value = v[0];
   pc_free(st->ctx, v, sizeof *v);
@@ -806,8 +834,8 @@ pc_status pc_store_get_attr_strs(pc_store *st, const char *obj, const char *name
 }
 
 /* Read a one-element numeric attribute converted to `mtype`. */
-static pc_status get_attr_num(pc_store *st, const char *obj, const char *name, hid_t mtype,
-                              int int_only, void *value)
+static pc_status get_attr_num(pc_store *st, const char *obj, const char *name, hid_t mtype, int int_only,
+                              void *value)
 {
   hid_t a;
   PC_TRY(open_attr(st, obj, name, &a));
@@ -820,8 +848,8 @@ static pc_status get_attr_num(pc_store *st, const char *obj, const char *name, h
     s = pc_raise(st->ctx, PC_ERR_FORMAT, "%s: attribute '%s' of '%s' is not %s", st->path, name, obj,
                  int_only ? "an integer" : "a number");
   } else if (space_npoints(sp) != 1) {
-    s = pc_raise(st->ctx, PC_ERR_FORMAT, "%s: attribute '%s' of '%s' is not a single value",
-                 st->path, name, obj);
+    s = pc_raise(st->ctx, PC_ERR_FORMAT, "%s: attribute '%s' of '%s' is not a single value", st->path, name,
+                 obj);
   } else if (H5Aread(a, mtype, value) < 0) {
     s = h5fail(st, "H5Aread", name);
   }
@@ -855,7 +883,8 @@ static pc_status tb_add(text_buf *b, const char *t)
   size_t n = strlen(t);
   if (b->len + n + 1 > b->cap) {
     size_t nc = b->cap ? b->cap : 64;
-    while (nc < b->len + n + 1) nc *= 2;
+    while (nc < b->len + n + 1)
+      nc *= 2;
     char *ns = pc_realloc(b->ctx, b->s, b->cap, nc);
     if (!ns) return PC_ERR_NOMEM;
     b->s = ns;
@@ -931,8 +960,10 @@ pc_status pc_store_get_attr_text(pc_store *st, const char *obj, const char *name
   close_id(sp);
   close_id(t);
   H5Aclose(a);
-  if (s == PC_OK) s = tb_give(&b, value);
-  else pc_free(st->ctx, b.s, b.cap);
+  if (s == PC_OK)
+    s = tb_give(&b, value);
+  else
+    pc_free(st->ctx, b.s, b.cap);
   return s;
 }
 
@@ -980,8 +1011,7 @@ pc_status pc_store_stat(pc_store *st, const char *path, pc_store_objinfo *info)
   PC_TRY(check_path(st, path, "pc_store_stat"));
   if (!path_exists(st, path)) {
     /* A dangling soft/external link is still "something": say OTHER. */
-    if (strcmp(path, "/") != 0 && H5Lexists(st->file, path, H5P_DEFAULT) > 0)
-      info->type = PC_STORE_OBJ_OTHER;
+    if (strcmp(path, "/") != 0 && H5Lexists(st->file, path, H5P_DEFAULT) > 0) info->type = PC_STORE_OBJ_OTHER;
     return PC_OK;
   }
   hid_t o = H5Oopen(st->file, path, H5P_DEFAULT);
@@ -1011,10 +1041,10 @@ pc_status pc_store_stat(pc_store *st, const char *path, pc_store_objinfo *info)
         hsize_t d[PC_STORE_MAX_RANK];
         H5Sget_simple_extent_dims(sp, d, NULL);
         info->rank = r;
-        for (int i = 0; i < r; i++) info->dims[i] = (size_t)d[i];
+        for (int i = 0; i < r; i++)
+          info->dims[i] = (size_t)d[i];
       }
-      info->is_table = info->rank == 2 && info->dtype == PC_STORE_DT_FLOAT &&
-                       H5Aexists(o, "columns") > 0;
+      info->is_table = info->rank == 2 && info->dtype == PC_STORE_DT_FLOAT && H5Aexists(o, "columns") > 0;
     }
     close_id(sp);
     close_id(t);
@@ -1058,8 +1088,7 @@ pc_status pc_store_write_table(pc_store *st, const char *path, int ncols, const 
                     st->path, path);
   for (int j = 0; j < ncols; j++)
     if (!colnames[j])
-      return pc_raise(st->ctx, PC_ERR_INVALID, "%s: table '%s': column %d has no name", st->path, path,
-                      j);
+      return pc_raise(st->ctx, PC_ERR_INVALID, "%s: table '%s': column %d has no name", st->path, path, j);
   hsize_t dims[2] = {(hsize_t)nrows, (hsize_t)ncols};
   hid_t sp = H5Screate_simple(2, dims, NULL);
   if (sp < 0) return h5fail(st, "H5Screate_simple", path);
@@ -1069,7 +1098,8 @@ pc_status pc_store_write_table(pc_store *st, const char *path, int ncols, const 
   PC_TRY(write_str_array_attr(st, path, "columns", ncols, colnames));
   const char **u = pc_malloc(st->ctx, (size_t)ncols * sizeof *u);
   if (!u) return PC_ERR_NOMEM;
-  for (int j = 0; j < ncols; j++) u[j] = (units && units[j]) ? units[j] : "";
+  for (int j = 0; j < ncols; j++)
+    u[j] = (units && units[j]) ? units[j] : "";
   s = write_str_array_attr(st, path, "units", ncols, u);
   pc_free(st->ctx, u, (size_t)ncols * sizeof *u);
   return s;
@@ -1092,8 +1122,10 @@ static pc_status open_dataset(pc_store *st, const char *path, H5T_class_t cls, i
   if (t < 0 || sp < 0) {
     s = h5fail(st, "H5Dget_type", path);
   } else if (H5Tget_class(t) != cls) {
-    s = pc_raise(st->ctx, PC_ERR_FORMAT, "%s: dataset '%s' is not of the expected type (%s)", st->path,
-                 path, cls == H5T_FLOAT ? "float" : cls == H5T_INTEGER ? "integer" : "string");
+    s = pc_raise(st->ctx, PC_ERR_FORMAT, "%s: dataset '%s' is not of the expected type (%s)", st->path, path,
+                 cls == H5T_FLOAT     ? "float"
+                 : cls == H5T_INTEGER ? "integer"
+                                      : "string");
   } else if (rank >= 0 && H5Sget_simple_extent_ndims(sp) != rank) {
     s = pc_raise(st->ctx, PC_ERR_FORMAT, "%s: dataset '%s' is not %d-D", st->path, path, rank);
   } else if (dims && rank > 0) {
@@ -1158,8 +1190,8 @@ pc_status pc_store_read_table(pc_store *st, const char *path, size_t *nrows, int
       if (s != PC_OK) goto done;
       if (na != (int)dims[1]) {
         free_strings(st->ctx, arr, na);
-        s = pc_raise(st->ctx, PC_ERR_FORMAT, "%s: table '%s' has %d '%s' for %d columns", st->path,
-                     path, na, an, (int)dims[1]);
+        s = pc_raise(st->ctx, PC_ERR_FORMAT, "%s: table '%s' has %d '%s' for %d columns", st->path, path, na,
+                     an, (int)dims[1]);
         goto done;
       }
     } else {
@@ -1205,8 +1237,7 @@ done:
   return PC_OK;
 }
 
-pc_status pc_store_write_doubles(pc_store *st, const char *path, const char *unit, size_t n,
-                                 const double *v)
+pc_status pc_store_write_doubles(pc_store *st, const char *path, const char *unit, size_t n, const double *v)
 {
   enter();
   PC_TRY(check_writable(st, "pc_store_write_doubles"));
@@ -1325,8 +1356,7 @@ static void iso_utc(double unix_s, char *buf, size_t cap)
 {
   time_t t = (time_t)unix_s;
   struct tm tm;
-  if (!gmtime_r(&t, &tm) || strftime(buf, cap, "%Y-%m-%dT%H:%M:%SZ", &tm) == 0)
-    snprintf(buf, cap, "unknown");
+  if (!gmtime_r(&t, &tm) || strftime(buf, cap, "%Y-%m-%dT%H:%M:%SZ", &tm) == 0) snprintf(buf, cap, "unknown");
 }
 
 pc_status pc_store_write_runinfo(pc_store *st, const char *group, double wall_s, long seed,
@@ -1360,7 +1390,8 @@ pc_status pc_store_write_runinfo(pc_store *st, const char *group, double wall_s,
   };
   for (size_t i = 0; i < sizeof kv / sizeof kv[0]; i++) {
     const char *v = kv[i][1];
-    while (*v == ' ') v++; /* CMake's flag strings start with a space */
+    while (*v == ' ')
+      v++; /* CMake's flag strings start with a space */
     PC_TRY(pc_store_attr_str(st, group, kv[i][0], v));
   }
   PC_TRY(pc_store_attr_long(st, group, "mpi", PC_HAVE_MPI));

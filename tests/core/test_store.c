@@ -1,7 +1,9 @@
 /* test_store.c - the HDF5 store: round trips with odd values, h5dump readability,
  * rejection of foreign/truncated files, crash safety of create/commit, append mode,
  * write failures, and allocation-failure injection without leaks. */
+/* clang-format off */
 /* pc-test-cases: roundtrip h5dump_reads bad_files interrupted append copy locked_reader write_failure disk_full alloc_failures */
+/* clang-format on */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <hdf5.h>
@@ -39,7 +41,9 @@ static void remove_store(const char *p)
 
 /* Counting allocator: live blocks must return to zero (leak check that does
  * not depend on a sanitizer). */
-typedef struct { long live; } live_count;
+typedef struct {
+  long live;
+} live_count;
 static void *count_alloc(void *ud, void *ptr, size_t old_size, size_t new_size)
 {
   (void)old_size;
@@ -56,8 +60,8 @@ static void *count_alloc(void *ud, void *ptr, size_t old_size, size_t new_size)
 
 static const char *const COLS[3] = {"strain", "stress_platen_MPa", "void_ratio"};
 static const char *const UNITS[3] = {"", "MPa", ""};
-static const double TABLE[4 * 3] = {0.0,  2.385, 0.9,   1e-3, -1e-300, 0.8875, 2.5e-2, NAN, 0.71,
-                                    3e-2, 35.0,  0.6502};
+static const double TABLE[4 * 3] = {0.0,    2.385, 0.9,  1e-3, -1e-300, 0.8875,
+                                    2.5e-2, NAN,   0.71, 3e-2, 35.0,    0.6502};
 
 /* A store holding one of everything, committed at `path`. */
 static pc_status write_sample(pc_ctx *ctx, const char *path)
@@ -69,7 +73,9 @@ static pc_status write_sample(pc_ctx *ctx, const char *path)
   const long l[4] = {-7, 0, 455, 9000000000L};
   if (s == PC_OK) s = pc_store_attr_str(st, "/", "pc_kind", "dem");
   if (s == PC_OK) s = pc_store_attr_str(st, "/", "pc_main_table", "/results/curve");
-  if (s == PC_OK) s = pc_store_write_text(st, "/input/config", "kind: dem\nparticles:\n  diameter: 0.7 mm # \xc2\xb5m ok\n");
+  if (s == PC_OK)
+    s = pc_store_write_text(st, "/input/config",
+                            "kind: dem\nparticles:\n  diameter: 0.7 mm # \xc2\xb5m ok\n");
   if (s == PC_OK) s = pc_store_write_table(st, "/results/curve", 3, COLS, UNITS, 4, TABLE);
   if (s == PC_OK) s = pc_store_write_doubles(st, "/results/d", "Pa", 3, d);
   if (s == PC_OK) s = pc_store_write_longs(st, "/results/l", 4, l);
@@ -152,7 +158,8 @@ static int case_roundtrip(void)
   s = pc_store_read_doubles(st, "/results/d", &n, &dv);
   CHECK(s == PC_OK && n == 3 && dv[0] == 2.385 && dv[1] == -1e-300 && isnan(dv[2]), "doubles");
   if (dv) pc_free(&ctx, dv, n * sizeof *dv);
-  CHECK(pc_store_get_attr_str(st, "/results/d", "unit", &str) == PC_OK && strcmp(str, "Pa") == 0, "unit attr");
+  CHECK(pc_store_get_attr_str(st, "/results/d", "unit", &str) == PC_OK && strcmp(str, "Pa") == 0,
+        "unit attr");
   pc_free(&ctx, str, str ? strlen(str) + 1 : 0);
   long *lv = NULL;
   s = pc_store_read_longs(st, "/results/l", &n, &lv);
@@ -164,7 +171,8 @@ static int case_roundtrip(void)
 
   char *text = NULL;
   s = pc_store_read_text(st, "/input/config", &text);
-  CHECK(s == PC_OK && strstr(text, "diameter: 0.7 mm # \xc2\xb5m ok\n") != NULL, "text: %s", text ? text : ctx.msg);
+  CHECK(s == PC_OK && strstr(text, "diameter: 0.7 mm # \xc2\xb5m ok\n") != NULL, "text: %s",
+        text ? text : ctx.msg);
   pc_free(&ctx, text, text ? strlen(text) + 1 : 0);
 
   char **names = NULL;
@@ -172,8 +180,8 @@ static int case_roundtrip(void)
   s = pc_store_list(st, "/", &names, &nn);
   CHECK(s == PC_OK && nn == 4, "root children %d", nn);
   if (s == PC_OK && nn == 4)
-    CHECK(strcmp(names[0], "input") == 0 && strcmp(names[1], "points") == 0 && strcmp(names[2], "results") == 0 &&
-              strcmp(names[3], "run") == 0,
+    CHECK(strcmp(names[0], "input") == 0 && strcmp(names[1], "points") == 0 &&
+              strcmp(names[2], "results") == 0 && strcmp(names[3], "run") == 0,
           "name order");
   pc_store_free_names(st, names, nn);
 
@@ -181,7 +189,8 @@ static int case_roundtrip(void)
   CHECK(pc_store_stat(st, "/results/curve", &info) == PC_OK && info.type == PC_STORE_OBJ_DATASET &&
             info.is_table && info.rank == 2 && info.dims[0] == 4 && info.dims[1] == 3 && info.nattrs == 2,
         "stat table");
-  CHECK(pc_store_stat(st, "/input/config", &info) == PC_OK && info.dtype == PC_STORE_DT_STRING && info.rank == 0,
+  CHECK(pc_store_stat(st, "/input/config", &info) == PC_OK && info.dtype == PC_STORE_DT_STRING &&
+            info.rank == 0,
         "stat text");
   CHECK(pc_store_stat(st, "/points", &info) == PC_OK && info.type == PC_STORE_OBJ_GROUP, "stat group");
   CHECK(pc_store_stat(st, "/no/such", &info) == PC_OK && info.type == PC_STORE_OBJ_NONE, "stat none");
@@ -191,7 +200,8 @@ static int case_roundtrip(void)
             strcmp(str, "strain, stress_platen_MPa, void_ratio") == 0,
         "attr text columns");
   pc_free(&ctx, str, str ? strlen(str) + 1 : 0);
-  CHECK(pc_store_get_attr_text(st, "/results", "odd", &str) == PC_OK && strcmp(str, "2.385") == 0, "attr text");
+  CHECK(pc_store_get_attr_text(st, "/results", "odd", &str) == PC_OK && strcmp(str, "2.385") == 0,
+        "attr text");
   pc_free(&ctx, str, str ? strlen(str) + 1 : 0);
 
   /* Run metadata. */
@@ -199,8 +209,8 @@ static int case_roundtrip(void)
   pc_free(&ctx, str, str ? strlen(str) + 1 : 0);
   CHECK(pc_store_get_attr_double(st, "/run", "wall_time_s", &x) == PC_OK && x == 12.5, "wall");
   CHECK(pc_store_get_attr_long(st, "/run", "seed", &v) == PC_OK && v == 42, "seed");
-  CHECK(pc_store_get_attr_str(st, "/run", "start_utc", &str) == PC_OK && strlen(str) == 20 && str[10] == 'T' &&
-            str[19] == 'Z',
+  CHECK(pc_store_get_attr_str(st, "/run", "start_utc", &str) == PC_OK && strlen(str) == 20 &&
+            str[10] == 'T' && str[19] == 'Z',
         "start_utc '%s'", str ? str : "");
   pc_free(&ctx, str, str ? strlen(str) + 1 : 0);
   CHECK(pc_store_get_attr_str(st, "/run", "hdf5_version", &str) == PC_OK && str[0] == '1', "hdf5 version");
@@ -229,8 +239,9 @@ static int case_h5dump_reads(void)
   CHECK(write_sample(&ctx, path) == PC_OK, "write: %s", ctx.msg);
   snprintf(cmd, sizeof cmd, "/usr/bin/h5dump %s > %s.txt 2>&1", path, path);
   CHECK(system(cmd) == 0, "h5dump exit status");
-  snprintf(cmd, sizeof cmd, "grep -q 'propcond-store' %s.txt && grep -q 'stress_platen_MPa' %s.txt && "
-                            "grep -q '2.385' %s.txt && grep -qi 'nan' %s.txt && grep -q 'H5T_STRING' %s.txt",
+  snprintf(cmd, sizeof cmd,
+           "grep -q 'propcond-store' %s.txt && grep -q 'stress_platen_MPa' %s.txt && "
+           "grep -q '2.385' %s.txt && grep -qi 'nan' %s.txt && grep -q 'H5T_STRING' %s.txt",
            path, path, path, path, path);
   CHECK(system(cmd) == 0, "h5dump output lacks the expected content (see %s.txt)", path);
   if (PC_TEST_RESULT == 0) {
@@ -304,7 +315,8 @@ static int case_bad_files(void)
 
   pc_store *st = NULL;
   pc_status s = pc_store_open(&ctx, missing, PC_STORE_READ, &st);
-  CHECK(s == PC_ERR_IO && strstr(ctx.msg, "No such file") != NULL, "missing: %s %s", pc_status_name(s), ctx.msg);
+  CHECK(s == PC_ERR_IO && strstr(ctx.msg, "No such file") != NULL, "missing: %s %s", pc_status_name(s),
+        ctx.msg);
   CHECK(!file_exists(missing), "READ must not create");
   CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "HDF5 ids left open");
   unlink(text);
@@ -439,14 +451,16 @@ static int case_copy(void)
   double *d = NULL;
   char **cn = NULL;
   s = pc_store_read_table(dst, "/points/abc123/curve", &nr, &nc, &d, &cn, NULL);
-  CHECK(s == PC_OK && nr == 4 && nc == 3 && d[1] == 2.385 && isnan(d[7]) && strcmp(cn[1], "stress_platen_MPa") == 0,
+  CHECK(s == PC_OK && nr == 4 && nc == 3 && d[1] == 2.385 && isnan(d[7]) &&
+            strcmp(cn[1], "stress_platen_MPa") == 0,
         "copied table");
   if (s == PC_OK) {
     pc_free(&ctx, d, nr * (size_t)nc * sizeof *d);
     pc_store_free_names(dst, cn, nc);
   }
   double x = 0;
-  CHECK(pc_store_get_attr_double(dst, "/points/abc123", "odd", &x) == PC_OK && x == 2.385, "copied attribute");
+  CHECK(pc_store_get_attr_double(dst, "/points/abc123", "odd", &x) == PC_OK && x == 2.385,
+        "copied attribute");
   pc_store_close(&dst);
   CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "HDF5 ids left open");
   remove_store(src_path);
@@ -492,7 +506,8 @@ static int case_locked_reader(void)
   /* ... and gets in with locking off. */
   if (access("/usr/bin/h5dump", X_OK) == 0) {
     snprintf(cmd, sizeof cmd,
-             "HDF5_USE_FILE_LOCKING=FALSE /usr/bin/h5dump -d /points/p0000/curve %s 2>&1 | grep -q 2.385", path);
+             "HDF5_USE_FILE_LOCKING=FALSE /usr/bin/h5dump -d /points/p0000/curve %s 2>&1 | grep -q 2.385",
+             path);
     CHECK(system(cmd) == 0, "h5dump with locking off reads the flushed data");
   } else {
     fprintf(stderr, "  skip: /usr/bin/h5dump not installed\n");
@@ -522,11 +537,14 @@ static int case_write_failure(void)
     if (pc_store_create(&ctx, path, &st) != PC_OK) _exit(21);
     enum { R = 20000 };
     double *big = malloc(R * 3 * sizeof *big);
-    for (int i = 0; i < R * 3; i++) big[i] = 0.001 * i;
+    for (int i = 0; i < R * 3; i++)
+      big[i] = 0.001 * i;
     pc_status s = pc_store_write_table(st, "/results/big", 3, COLS, UNITS, R, big);
     free(big);
-    if (s == PC_OK) s = pc_store_commit(&st);
-    else pc_store_close(&st);
+    if (s == PC_OK)
+      s = pc_store_commit(&st);
+    else
+      pc_store_close(&st);
     int ok = (s == PC_ERR_HDF5 || s == PC_ERR_DISK_FULL) && strstr(ctx.msg, "H5") && strstr(ctx.msg, path);
     if (!ok) fprintf(stderr, "  child: %s: %s\n", pc_status_name(s), ctx.msg);
     _exit(ok ? 0 : 1);
@@ -591,9 +609,11 @@ static pc_status read_everything(pc_ctx *ctx, const char *path)
   if ((s = pc_store_get_attr_str(st, "/run", "status", &str)) == PC_OK) pc_free(ctx, str, strlen(str) + 1);
   if (s == PC_OK && (s = pc_store_get_attr_text(st, "/results/curve", "columns", &str)) == PC_OK)
     pc_free(ctx, str, strlen(str) + 1);
-  if (s == PC_OK && (s = pc_store_read_text(st, "/input/config", &str)) == PC_OK) pc_free(ctx, str, strlen(str) + 1);
+  if (s == PC_OK && (s = pc_store_read_text(st, "/input/config", &str)) == PC_OK)
+    pc_free(ctx, str, strlen(str) + 1);
   if (s == PC_OK && (s = pc_store_list(st, "/", &names, &n)) == PC_OK) pc_store_free_names(st, names, n);
-  if (s == PC_OK && (s = pc_store_list_attrs(st, "/run", &names, &n)) == PC_OK) pc_store_free_names(st, names, n);
+  if (s == PC_OK && (s = pc_store_list_attrs(st, "/run", &names, &n)) == PC_OK)
+    pc_store_free_names(st, names, n);
   if (s == PC_OK && (s = pc_store_read_table(st, "/results/curve", &nr, &nc, &data, &cn, &un)) == PC_OK) {
     pc_free(ctx, data, nr * (size_t)nc * sizeof *data);
     pc_store_free_names(st, cn, nc);
@@ -628,10 +648,11 @@ static int case_alloc_failures(void)
       remove_store(path);
       pc_status s = scenario == 0 ? write_sample(&ctx, path) : read_everything(&ctx, good);
       int injected = ctx.alloc_fail_at == 0;
-      CHECK(s == PC_OK || (injected && s == PC_ERR_NOMEM), "scenario %d, failing allocation %ld: %s %s", scenario,
-            k, pc_status_name(s), ctx.msg);
+      CHECK(s == PC_OK || (injected && s == PC_ERR_NOMEM), "scenario %d, failing allocation %ld: %s %s",
+            scenario, k, pc_status_name(s), ctx.msg);
       CHECK(live.live == 0, "scenario %d, failing allocation %ld: %ld blocks leaked", scenario, k, live.live);
-      CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "scenario %d, k=%ld: HDF5 ids left open", scenario, k);
+      CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "scenario %d, k=%ld: HDF5 ids left open",
+            scenario, k);
       if (scenario == 0 && s != PC_OK) CHECK(!file_exists(path), "k=%ld: failed write left a final file", k);
       if (!injected) completed = 1;
       if (pc_test_failures_ > 5) return 1;
@@ -700,11 +721,15 @@ int main(int argc, char **argv)
   if (argc == 3 && strcmp(argv[1], "--make-sample") == 0) return make_sample(argv[2]);
   if (argc == 3 && strcmp(argv[1], "--make-foreign") == 0) return make_foreign(argv[2]);
   const pc_test_case cases[] = {
-      {"roundtrip", case_roundtrip},         {"h5dump_reads", case_h5dump_reads},
-      {"bad_files", case_bad_files},         {"interrupted", case_interrupted},
-      {"append", case_append},               {"copy", case_copy},
+      {"roundtrip", case_roundtrip},
+      {"h5dump_reads", case_h5dump_reads},
+      {"bad_files", case_bad_files},
+      {"interrupted", case_interrupted},
+      {"append", case_append},
+      {"copy", case_copy},
       {"locked_reader", case_locked_reader},
-      {"write_failure", case_write_failure}, {"disk_full", case_disk_full},
+      {"write_failure", case_write_failure},
+      {"disk_full", case_disk_full},
       {"alloc_failures", case_alloc_failures},
   };
   return pc_test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
