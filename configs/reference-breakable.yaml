@@ -1,9 +1,7 @@
 # Reference oedometer scene with breakage (DESIGN.md sections 1 and 2): the same pack as
 # reference-unbreakable.yaml, particles break by fragment replacement when
 # F_max/d^2 exceeds sigma_s(d) = sigma0 (d/d_ref)^(-3/m).
-# NOTE: the engine calls dem_frm_check (dem/frm.c) every breakage.check_every steps; until the
-# FRM developer's dem/frm.c lands its real implementation, the placeholder refuses to run
-# (PC_ERR_INVALID) rather than silently running unbreakable.
+# The engine calls dem_frm_check (dem/frm.c, docs/breakage.md) every breakage.check_every steps.
 #   propcond dem configs/reference-breakable.yaml -o b.h5
 kind: dem
 seed: 1                          # pack generation seed (-)
