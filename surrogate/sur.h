@@ -126,6 +126,8 @@ typedef struct {
   double s2_k;                              /* residual variance of the S0 law in ln(K/K0), - */
   int dof_e, dof_k;                         /* degrees of freedom of the two fits */
   int iterations;
+  int converged;                            /* 0: the best start hit the iteration cap (its
+                                               last position is returned; intervals unreliable) */
 } sur_curve_fit;
 /* stress Pa, void_ratio, k_ratio (n records); sigma0 Pa normalises stress. */
 pc_status sur_fit_curve(pc_ctx *ctx, const sur_form *form, double e0, double sigma0, size_t n,

@@ -90,14 +90,51 @@ static int mce_starts(size_t n, const double *x, const double *z, double st[][SU
   return k;
 }
 
+/* Power-law compression from first loading, the McDowell form with n = 1:
+ * e/e0 = (1 + x/y)^(-kappa). Two parameters: robust on DEM packs that compact
+ * from the first contact on (no flat branch to find). theta = (ln y, kappa). */
+static double pow_ln(const double *th, double x)
+{
+  if (x <= 0) return 0.0;
+  return -th[1] * softplus(log(x) - th[0]);
+}
+static double pow_eval(const double *th, double x, double *g)
+{
+  if (x <= 0) {
+    g[0] = g[1] = 0;
+    return 0.0;
+  }
+  double u = log(x) - th[0], eu = exp(-fabs(u));
+  double L = (u > 0 ? u : 0) + log1p(eu), s = u >= 0 ? 1.0 / (1.0 + eu) : eu / (1.0 + eu);
+  g[0] = th[1] * s;
+  g[1] = -L;
+  return -th[1] * L;
+}
+static void pow_grad(const double *th, double x, double *g) { (void)pow_eval(th, x, g); }
+static int pow_starts(size_t n, const double *x, const double *z, double st[][SUR_MAX_PARAM])
+{
+  double tmp[4][SUR_MAX_PARAM];
+  mcd_starts(n, x, z, tmp);
+  st[0][0] = tmp[0][0];
+  st[0][1] = tmp[0][1];
+  st[1][0] = tmp[0][0] - 2.0; /* an earlier yield */
+  st[1][1] = tmp[0][1];
+  return 2;
+}
+
+static const char *const pow_names[] = {"ln_yield", "kappa"};
+static const double pow_prior[] = {3.0, 1.0};
+static const double mcd_prior[] = {3.0, 1.0, 1.5};
+static const double mce_prior[] = {3.0, 1.0, 1.5, 1.0};
 static const char *const mcd_names[] = {"ln_yield", "kappa", "ln_n"};
 static const char *const mce_names[] = {"ln_yield", "kappa", "ln_n", "elastic_a"};
 
 static const sur_form forms[] = {
     {"mcdowell", "e/e0 = (1+(x/y)^n)^(-kappa/n), x = sigma/sigma0", 3, mcd_names, mcd_ln, mcd_grad,
-     mcd_eval, mcd_starts},
+     mcd_eval, mcd_starts, mcd_prior},
     {"mcdowell_elastic", "e/e0 = exp(-a x) (1+(x/y)^n)^(-kappa/n)", 4, mce_names, mce_ln, mce_grad,
-     mce_eval, mce_starts},
+     mce_eval, mce_starts, mce_prior},
+    {"power", "e/e0 = (1+x/y)^(-kappa)", 2, pow_names, pow_ln, pow_grad, pow_eval, pow_starts, pow_prior},
 };
 #define NFORMS ((int)(sizeof forms / sizeof forms[0]))
 
@@ -122,19 +159,26 @@ typedef struct {
   const sur_form *f;
   size_t n;
   const double *x, *z;
+  double center[SUR_MAX_PARAM]; /* ridge centre */
 } curve_data;
 
+/* n data rows, then np ridge rows SUR_PRIOR_NOISE (theta_k - c_k) / sd_k */
 static void curve_resid(const double *th, void *ud, double *r, double *J)
 {
   const curve_data *d = ud;
   int p = d->f->np;
   for (size_t i = 0; i < d->n; i++) {
-    r[i] = d->z[i] - d->f->ln_ratio(th, d->x[i]);
-    if (J) {
-      double g[SUR_MAX_PARAM];
-      d->f->grad(th, d->x[i], g);
+    double g[SUR_MAX_PARAM];
+    r[i] = d->z[i] - d->f->eval(th, d->x[i], g);
+    if (J)
       for (int k = 0; k < p; k++) J[i * (size_t)p + (size_t)k] = -g[k];
-    }
+  }
+  for (int k = 0; k < p; k++) {
+    double w = SUR_PRIOR_NOISE / d->f->prior_sd[k];
+    size_t row = d->n + (size_t)k;
+    r[row] = w * (th[k] - d->center[k]);
+    if (J)
+      for (int l = 0; l < p; l++) J[row * (size_t)p + (size_t)l] = l == k ? w : 0.0;
   }
 }
 
@@ -155,11 +199,14 @@ pc_status sur_fit_curve(pc_ctx *ctx, const sur_form *form, double e0, double sig
     x[i] = stress[i] / sigma0;
     z[i] = log(void_ratio[i] / e0);
   }
-  curve_data d = {form, n, x, z};
+  curve_data d = {form, n, x, z, {0}};
   double starts[4][SUR_MAX_PARAM];
   int ns = form->starts(n, x, z, starts);
+  memcpy(d.center, starts[0], sizeof d.center);
+  /* the lowest cost among converged starts; failing that, among those that
+   * hit the iteration cap (reported as not converged) */
   double best = INFINITY, bth[SUR_MAX_PARAM], bcov[SUR_MAX_PARAM * SUR_MAX_PARAM];
-  int biters = 0;
+  int biters = 0, bconv = 0;
   pc_status st = PC_OK;
   pc_ctx local;
   sur_ctx_child(&local, ctx);
@@ -167,15 +214,17 @@ pc_status sur_fit_curve(pc_ctx *ctx, const sur_form *form, double e0, double sig
     double th[SUR_MAX_PARAM], cov[SUR_MAX_PARAM * SUR_MAX_PARAM], cost;
     int it = 0;
     memcpy(th, starts[s], sizeof th);
-    /* failed starts are expected (a bad guess); only all failing is an error */
-    pc_status fs = sur_gsl_nlfit(&local, n, p, curve_resid, &d, th, cov, &cost, &it);
+    pc_status fs = sur_gsl_nlfit(&local, n + (size_t)p, p, curve_resid, &d, th, cov, &cost, &it);
     if (fs == PC_ERR_NOMEM) {
       st = pc_raise(ctx, PC_ERR_NOMEM, "curve fit: %s", local.msg);
       goto done;
     }
-    if (fs != PC_OK) continue;
-    if (cost < best) {
+    /* failed starts are expected (a bad guess); only all failing is an error */
+    if (fs != PC_OK && fs != PC_NOT_CONVERGED) continue;
+    int conv = fs == PC_OK;
+    if ((conv && !bconv) || (conv == bconv && cost < best)) {
       best = cost;
+      bconv = conv;
       memcpy(bth, th, sizeof th);
       memcpy(bcov, cov, sizeof cov);
       biters = it;
@@ -189,8 +238,14 @@ pc_status sur_fit_curve(pc_ctx *ctx, const sur_form *form, double e0, double sig
   int np1 = p + 1;
   out->np = np1;
   out->dof_e = (int)n - p;
-  out->s2_e = best / out->dof_e;
+  double ssd = 0; /* data rows only: the ridge is not noise */
+  for (size_t i = 0; i < n; i++) {
+    double ri = z[i] - form->ln_ratio(bth, x[i]);
+    ssd += ri * ri;
+  }
+  out->s2_e = ssd / out->dof_e;
   out->iterations = biters;
+  out->converged = bconv;
   for (int k = 0; k < p; k++) {
     out->theta[k] = bth[k];
     for (int l = 0; l < p; l++) out->cov[k * np1 + l] = bcov[k * p + l] * out->s2_e;

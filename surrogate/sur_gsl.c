@@ -97,15 +97,15 @@ pc_status sur_gsl_nlfit(pc_ctx *ctx, size_t n, int p, sur_resid_fn fn, void *ud,
     goto done;
   }
   int info = 0;
-  rc = gsl_multifit_nlinear_driver(200, 1e-10, 1e-10, 1e-12, NULL, NULL, &info, w);
+  rc = gsl_multifit_nlinear_driver(SUR_NLFIT_MAXITER, 1e-10, 1e-10, 1e-12, NULL, NULL, &info, w);
   if (rc != GSL_SUCCESS && rc != GSL_EMAXITER) {
     st = pc_raise(ctx, PC_ERR_NUMERIC, "gsl_multifit_nlinear_driver: %s", gsl_strerror(rc));
     goto done;
   }
-  if (rc == GSL_EMAXITER) {
-    st = pc_raise(ctx, PC_NOT_CONVERGED, "nonlinear fit: no convergence in 200 iterations");
-    goto done;
-  }
+  /* Out of iterations: the last position is still returned (with its
+   * covariance) and the caller decides; "not converged" is a status, not an
+   * error, so nothing is raised. */
+  pc_status done_status = rc == GSL_EMAXITER ? PC_NOT_CONVERGED : PC_OK;
   gsl_matrix *J = gsl_multifit_nlinear_jac(w);
   rc = gsl_multifit_nlinear_covar(J, 0.0, cv);
   if (rc != GSL_SUCCESS) {
@@ -122,6 +122,7 @@ pc_status sur_gsl_nlfit(pc_ctx *ctx, size_t n, int p, sur_resid_fn fn, void *ud,
   }
   *cost = ss;
   if (iters) *iters = (int)gsl_multifit_nlinear_niter(w);
+  st = done_status;
 done:
   if (w) gsl_multifit_nlinear_free(w);
   if (cv) gsl_matrix_free(cv);

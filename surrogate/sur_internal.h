@@ -19,7 +19,13 @@ struct sur_form {
   /* Starting guesses: up to 4 candidate theta vectors from the data
    * (z = ln(e/e0) at x); returns how many were written. */
   int (*starts)(size_t n, const double *x, const double *z, double starts[][SUR_MAX_PARAM]);
+  /* Width of a weak Gaussian ridge on each parameter around the first start
+   * (docs/surrogate.md): keeps degenerate curves (no yield in the data) from
+   * running off along a ridge; negligible for well-determined fits. */
+  const double *prior_sd;
 };
+/* Noise level (of ln e) the ridge is expressed against. */
+#define SUR_PRIOR_NOISE 0.01
 
 /* ---- interpolator variant (sur_interp.c's table) ----
  * x: n rows of dim features in [0,1] (row-major), y: n targets. */
@@ -43,6 +49,9 @@ void sur_gsl_init(void);
 /* Nonlinear least squares of residuals r(theta) (n) with Jacobian J (n x p,
  * row-major), trust-region Levenberg-Marquardt. On success theta holds the
  * optimum, cov the unscaled (JtJ)^-1 (p x p), *cost the sum of squares. */
+#define SUR_NLFIT_MAXITER 400
+/* Returns PC_NOT_CONVERGED (not raised) with the last position, its cost and
+ * covariance filled when the iteration cap is hit. */
 typedef void (*sur_resid_fn)(const double *theta, void *ud, double *r, double *J);
 pc_status sur_gsl_nlfit(pc_ctx *ctx, size_t n, int p, sur_resid_fn fn, void *ud, double *theta,
                         double *cov, double *cost, int *iters);

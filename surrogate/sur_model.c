@@ -356,6 +356,10 @@ static pc_status eval_candidate(pc_ctx *ctx, sur_model *m, const sur_dataset *ds
   long nk = 0;
   for (size_t i = 0; i < nf; i++) curve_resid(m, f, ds, w->fidx[i], pred + i * (size_t)nt, row->loo, &sse, &nk);
   row->score = nk ? sqrt(sse / (double)nk) : INFINITY;
+  if (!isfinite(row->score)) { /* a prediction left the form's range: not a usable candidate */
+    st = pc_raise(ctx, PC_ERR_NUMERIC, "%s/%s: leave-one-out predictions are not finite", f->name, it->name);
+    goto out;
+  }
   st = fit_targets(ctx, it, w, nt, T, xs, ys, states);
   if (st != PC_OK) goto out;
   for (size_t c = 0; c < w->nc; c++) {
@@ -385,8 +389,9 @@ out:
 
 /* Curve fits of every curve with form f: T (nc x nt). */
 static pc_status fit_all_curves(pc_ctx *ctx, const sur_dataset *ds, const fit_ws *w, const sur_form *f,
-                                double *T)
+                                double *T, int *nonconv)
 {
+  if (nonconv) *nonconv = 0;
   int nt = f->np + 2;
   for (size_t c = 0; c < w->nc; c++) {
     sur_curve_info info;
@@ -395,6 +400,7 @@ static pc_status fit_all_curves(pc_ctx *ctx, const sur_dataset *ds, const fit_ws
     sur_dataset_curve(ds, c, &info, &n, &s, &e, NULL, &k);
     sur_curve_fit cf;
     PC_TRY(sur_fit_curve(ctx, f, info.e0, info.sigma0, n, s, e, k, &cf));
+    if (nonconv && !cf.converged) (*nonconv)++;
     T[c * (size_t)nt] = info.e0;
     for (int j = 0; j < cf.np; j++) T[c * (size_t)nt + 1 + (size_t)j] = cf.theta[j];
   }
@@ -571,7 +577,7 @@ pc_status sur_fit(pc_ctx *ctx, const sur_dataset *ds, const sur_fit_params *pp, 
   for (int fi = 0; fi < nforms; fi++) {
     pc_ctx trial;
     sur_ctx_child(&trial, ctx);
-    pc_status fs = fit_all_curves(&trial, ds, &w, forms[fi], T);
+    pc_status fs = fit_all_curves(&trial, ds, &w, forms[fi], T, NULL);
     for (int ii = 0; ii < nits && m->nrows < SUR_MAX_ROWS; ii++) {
       sur_err_row *row = &m->rows[m->nrows++];
       memset(row, 0, sizeof *row);
@@ -592,8 +598,12 @@ pc_status sur_fit(pc_ctx *ctx, const sur_dataset *ds, const sur_fit_params *pp, 
     m->form = sur_form_find(row->form);
     m->interp = sur_interp_find(row->interp);
     m->nt = m->form->np + 2;
-    st = fit_all_curves(ctx, ds, &w, m->form, T);
+    int nonconv = 0;
+    st = fit_all_curves(ctx, ds, &w, m->form, T, &nonconv);
     if (st != PC_OK) goto fail;
+    if (nonconv)
+      pc_log(ctx, PC_LOG_WARN, "surrogate: %d of %zu curve fits (%s) hit the iteration cap; their last "
+             "parameters are used", nonconv, nc, m->form->name);
     size_t nf = w.nf, dx = (size_t)(w.dim > 0 ? w.dim : 1);
     double *xs = pc_malloc(ctx, nf * dx * sizeof(double));
     double *ys = pc_malloc(ctx, nf * sizeof(double));
