@@ -6,3 +6,7 @@ set_target_properties(dem_throughput PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 add_executable(work_precision work_precision.c)
 target_link_libraries(work_precision PRIVATE pccpl pcsur pcdem pccore)
 set_target_properties(work_precision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+# surrogate: query cost against a direct GP prediction (docs/surrogate.md, section 7)
+add_executable(sur_query sur_query.c)
+target_link_libraries(sur_query PRIVATE pcsur pcdem pccore)
+set_target_properties(sur_query PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
