@@ -43,6 +43,8 @@ expect info-columns 0 "columns: strain, stress_platen_MPa \[MPa\], void_ratio" -
 expect info-text 0 "config  text, [0-9]+ bytes, 3 lines" -- "$P" info "$S"
 expect info-attr 0 "@odd = 2.385" -- "$P" info "$S"
 expect info-main 0 "^main: +/results/curve" -- "$P" info "$S"
+expect info-all 0 "@build_flags = " -- "$P" info "$S" --all
+expect info-extra-arg 2 "unexpected argument" -- "$P" info "$S" other.h5
 expect info-help 0 "usage: propcond info FILE" -- "$P" info --help
 
 # Files that are not stores: exit 2 with a message a user can act on.
