@@ -82,15 +82,62 @@ const char *dem_frm_scheme_names(void);
  * that plane (rng may be NULL: then a fixed axis is used). Pure kernel. */
 void dem_frm_split_direction(const double n[3], const double hint[3], pc_rng *rng, double s[3]);
 
-/* ---- engine hook ----------------------------------------------------------- */
+/* ---- engine hooks ------------------------------------------------------------
+ * Contract with the engine (dem/run.c, dem/scene.c):
+ *  - dem_frm_check: called by the loading loop every breakage.check_every
+ *    steps, only when breakage.enabled (never in preparation, never in an
+ *    unbreakable scene). It may step the scene itself (dem_step) while it
+ *    holds the platen, so simulated time advances inside the call.
+ *  - dem_frm_destroy: called by dem_scene_destroy (NULL state is a no-op).
+ *  - dem_frm_write: called by the engine's output code after the records, with
+ *    the run's group; writes group/breakage/... (docs/store.md, docs/breakage.md).
+ * The FRM state hangs off dem_scene.frm (dem_internal.h), created at the first
+ * check: loading strain is measured from the platen height at that moment,
+ * unless dem_frm_begin was called when loading started. */
 
-/* Breakage check: called by the engine's step loop every breakage.check_every
- * steps, only when breakage.enabled. Finds every particle whose
- * F_max / d^2 exceeds its strength, and when there are any holds the platen,
- * replaces them all and re-equilibrates (see docs/breakage.md). *n_broken is
- * the number of particles replaced by this call. Returns PC_ERR_NOMEM when the
- * scene cannot grow, PC_ERR_UNSTABLE when fragments cannot be placed. */
+/* Start breakage bookkeeping now (platen height = loading start, initial
+ * solid volume, strengths of the original particles drawn). Optional: the
+ * first dem_frm_check calls it. PC_ERR_NOMEM, PC_ERR_INVALID (unknown scheme). */
+pc_status dem_frm_begin(dem_scene *s);
+
+/* Breakage check. Finds every particle whose F_max / d^2 exceeds its
+ * strength; when there are any, holds the platen, replaces them all (one by
+ * one, energy measured around each), cycles until the unbalanced-force ratio
+ * is under breakage.ubf_tol (at most breakage.max_cycles cycles; cap hits are
+ * counted), checks again (cascades are replaced while still held), then
+ * restores the platen speed. *n_broken: particles replaced by this call.
+ * Returns PC_ERR_NOMEM when the scene cannot grow, PC_ERR_UNSTABLE when a
+ * particle escaped the cell or the state became non-finite. */
 pc_status dem_frm_check(dem_scene *s, int *n_broken);
+
+/* Free the FRM state of s (s->frm); no-op when there is none. */
+void dem_frm_destroy(dem_scene *s);
+
+typedef struct pc_store pc_store;
+/* Write the event table, the raw and equilibrium stress series with the
+ * mass balance, the holds, the breakage-location summary and the counters
+ * under `group`/breakage. No-op (PC_OK) when breakage never started. */
+pc_status dem_frm_write(const dem_scene *s, pc_store *st, const char *group);
+
+/* Counters for summaries and tests. */
+typedef struct {
+  long events;           /* particles replaced */
+  long rounds;           /* replacement rounds (each followed by a hold) */
+  long checks;           /* calls of dem_frm_check after begin */
+  long cap_hits;         /* holds that ended at max_cycles above ubf_tol */
+  long hold_cycles;      /* cycles spent holding, all holds */
+  long fines_removed;    /* fragments removed as fines */
+  double v_initial;      /* solid volume at begin, m^3 */
+  double v_fines;        /* volume removed as fines, m^3 */
+  double v_solid;        /* solid volume now (from the particle masses), m^3 */
+  double first_strain;   /* axial strain at the first event (NaN: none), - */
+  double first_stress;   /* platen stress at the first event (NaN: none), Pa */
+  double de_mean, de_max; /* energy change per event (elastic + kinetic, after - before), J */
+  double ubf_last;       /* unbalanced-force ratio at the end of the last hold, - */
+  double max_mass_err;   /* max |V_solid + V_fines - V_initial| / V_initial over all checks, - */
+} dem_frm_stats;
+/* Zeroes *out when breakage never started. */
+void dem_frm_get_stats(const dem_scene *s, dem_frm_stats *out);
 
 #ifdef __cplusplus
 }
