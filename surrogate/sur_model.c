@@ -7,6 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* LOO residuals a band needs before its own RMSE is trusted as its error scale. */
+#define SUR_BAND_MIN 20
+
 const double sur_band_edges[SUR_NBANDS + 1] = {0.0, 10e6, 20e6, 35e6, INFINITY};
 
 int sur_band_of(double s)
@@ -612,11 +615,17 @@ pc_status sur_fit(pc_ctx *ctx, const sur_dataset *ds, const sur_fit_params *pp, 
     if (st == PC_OK) st = fit_targets(ctx, m->interp, &w, m->nt, T, xs, ys, states);
     if (st == PC_OK) {
       /* the error scale of each band: the chosen pair's LOO RMSE; a band with
-       * no LOO residuals takes the largest of the other bands */
+       * fewer than SUR_BAND_MIN LOO residuals takes the largest of the bands
+       * that have enough (or of all, when none has) */
       for (int q = 0; q < SUR_NQ; q++) {
-        double mx = 0;
-        for (int b = 0; b < SUR_NBANDS; b++) if (row->loo[b].rmse[q] > mx) mx = row->loo[b].rmse[q];
-        for (int b = 0; b < SUR_NBANDS; b++) m->band_s[b][q] = row->loo[b].n ? row->loo[b].rmse[q] : mx;
+        double mx = 0, mxall = 0;
+        for (int b = 0; b < SUR_NBANDS; b++) {
+          if (row->loo[b].n >= SUR_BAND_MIN && row->loo[b].rmse[q] > mx) mx = row->loo[b].rmse[q];
+          if (row->loo[b].rmse[q] > mxall) mxall = row->loo[b].rmse[q];
+        }
+        if (mx == 0) mx = mxall;
+        for (int b = 0; b < SUR_NBANDS; b++)
+          m->band_s[b][q] = row->loo[b].n >= SUR_BAND_MIN ? row->loo[b].rmse[q] : mx;
       }
       st = build_tensor(ctx, m, &w, m->interp, states, p.fine_n);
       for (int j = 0; j < m->nt; j++) m->interp->destroy(ctx, states[j]);
