@@ -480,7 +480,7 @@ pc_status pc_store_group(pc_store *st, const char *path)
   if (lcpl < 0) return h5fail(st, "H5Pcreate", path);
   hid_t g = H5Gcreate2(st->file, path, lcpl, H5P_DEFAULT, H5P_DEFAULT);
   pc_status s = g < 0 ? h5fail(st, "H5Gcreate2", path) : PC_OK;
-  if (g >= 0) H5Gclose(g);
+  if (g >= 0 && H5Gclose(g) < 0) s = h5fail(st, "H5Gclose", path);
   H5Pclose(lcpl);
   return s;
 }
@@ -620,7 +620,7 @@ static pc_status write_attr(pc_store *st, const char *obj, const char *name, hid
   } else if (H5Awrite(a, mtype, buf) < 0) {
     s = h5fail(st, "H5Awrite", obj);
   }
-  close_id(a);
+  if (a >= 0 && H5Aclose(a) < 0 && s == PC_OK) s = h5fail(st, "H5Aclose", obj);
   close_id(sp);
   return s;
 }
@@ -1072,7 +1072,8 @@ static pc_status write_dataset(pc_store *st, const char *path, hid_t ftype, hid_
              H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
     s = h5fail(st, "H5Dwrite", path);
   }
-  close_id(d);
+  /* Closing writes the object header: its failure is a write failure too. */
+  if (d >= 0 && H5Dclose(d) < 0 && s == PC_OK) s = h5fail(st, "H5Dclose", path);
   H5Pclose(lcpl);
   return s;
 }
