@@ -31,6 +31,17 @@ pc_status sur_query(const sur_model *m, const sur_point *p, double stress, sur_a
 
 /* ===== Additions (additive; the query contract above is unchanged) =====
  *
+ * What sur_query's answer means (docs/surrogate.md section 4): values from
+ * the chosen curve form with parameters interpolated on a precomputed tensor
+ * grid; each *_err is a 1-sigma for a new DEM run at that point: the
+ * interpolators' variance propagated to first order, plus (in quadrature) the
+ * leave-one-grid-point-out RMSE of that quantity in the query's stress band
+ * [0,10), [10,20), [20,35), [35,inf) MPa. Domain: the fitted grid box widened
+ * by domain_tol (2 %) of each axis span (log span for diameter and sigma0); an
+ * axis with a single value (e.g. m = 3 only) accepts that value alone; stress
+ * in [0, sur_model_domain's stress_max]. Outside (or NaN): PC_ERR_OUT_OF_DOMAIN,
+ * *out untouched. NULL arguments: PC_ERR_INVALID. Nothing is raised (no ctx).
+ *
  * Life cycle:  sur_dataset_create -> sur_dataset_add (or _read_store, or
  * sur_synth_grid) -> sur_fit -> sur_query ... -> sur_save / sur_load ->
  * sur_model_destroy, sur_dataset_destroy. Form and interpolator variants are
