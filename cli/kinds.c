@@ -4,12 +4,16 @@
 
 #include "cli.h"
 #include "cpl_rank.h"
+#include "dem.h"
 #include "frm_single.h"
+#include "grid.h"
 
 const pc_cli_kind pc_cli_kinds[] = {
+    {"dem", "one DEM oedometer scene", dem_cfg_check},
     {"single_particle", "single-particle crushing tests", dem_sp_cfg_check},
     {"rank", "ranking of candidate proppants over an operating life (coupling)", cpl_study_cfg_check},
     {"table", "conductivity tables of candidate proppants (coupling)", cpl_study_cfg_check},
+    {"grid", "DEM-backed parameter grid (every point validated as a dem scene)", dem_grid_cfg_check},
     {NULL, NULL, NULL},
 };
 
