@@ -199,6 +199,7 @@ int cpl_model_eval(const cpl_model *m, int phase, double t, const double *y, cpl
   ev->p_res = m->idx[CPL_MECH_PORO] >= 0 ? y[m->idx[CPL_MECH_PORO]] * MPA : p->p0;
   ev->dT = m->idx[CPL_MECH_THERMAL] >= 0 ? y[m->idx[CPL_MECH_THERMAL]] : 0;
   ev->T = p->T_res + ev->dT;
+  if (!(ev->T > 0)) return 1; /* a trial state below 0 K: outside the physical domain */
   ev->shmin = p->shmin0 + m->A * (ev->p_res - p->p0) +
               p->rock_E * p->alpha_T * ev->dT / (1 - p->rock_nu) * p->thermal_factor;
   ev->stress = fmax(0.0, ev->shmin - ph->p_fluid);
@@ -240,7 +241,10 @@ int cpl_model_eval(const cpl_model *m, int phase, double t, const double *y, cpl
   }
   ev->perm = fmax(0.0, ev->perm);
   ev->cond = ev->perm * ev->width;
-  return isfinite(ev->cond) ? 0 : -1;
+  if (isfinite(ev->cond)) return 0;
+  /* a trial state with an impossible strain (explicit methods, huge steps):
+   * recoverable; otherwise a genuine numerical failure */
+  return (strain < -0.5 || strain > 1 || extra < -0.5) ? 1 : -1;
 }
 
 /* f(d) = d for d >= 0 (loading: exact, so closed forms hold), slope r for
@@ -259,8 +263,10 @@ static int model_rhs(double t, const double *y, double *f, void *ud)
   cpl_model *m = ud;
   const cpl_model_params *p = &m->p;
   const cpl_phase *ph = &p->phases[m->phase];
+  /* A non-finite trial state comes from a step that was too large (explicit
+   * methods): recoverable. A non-finite rate from a finite state is a failure. */
   for (int i = 0; i < m->n; i++)
-    if (!isfinite(y[i])) return -1;
+    if (!isfinite(y[i])) return 1;
   cpl_eval ev;
   int r = cpl_model_eval(m, m->phase, t, y, &ev);
   if (r != 0) return r;

@@ -345,7 +345,8 @@ static pc_status gsl_advance(cpl_ode *o, double tout, double *t, double *y, int 
   if (r == GSL_SUCCESS) return PC_OK;
   if (o->interrupted) return pc_raise(o->ctx, PC_ERR_INTERRUPTED, "integration interrupted at t = %g s", tt);
   if (o->cb_fail || r == GSL_EBADFUNC)
-    return pc_raise(o->ctx, PC_ERR_NUMERIC, "ODE right-hand side failed (non-finite value) at t = %.6g s (GSL)", tt);
+    return pc_raise(o->ctx, PC_ERR_NUMERIC, "ODE right-hand side failed (non-finite value) at t = %.6g s (GSL %s: %s)",
+                    tt, o->type->name, gsl_strerror(r));
   return pc_raise(o->ctx, PC_ERR_SOLVER, "GSL %s stopped at t = %.6g s before %.6g s: %s", o->type->name, tt,
                   tout, gsl_strerror(r));
 }

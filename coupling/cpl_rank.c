@@ -489,9 +489,10 @@ static void table_block(FILE *out, cpl_format fmt, const cpl_table_opts *t, cons
   char tt[32];
   fmt_time(tt, sizeof tt, th);
   if (fmt != CPL_FMT_CSV)
-    fprintf(out, "%s%s after %s at %.4g degC, %.3g lb/ft^2 (%s)\n%s", fmt == CPL_FMT_MARKDOWN ? "\n**" : "\n# ",
-            what, tt, t->temperature - 273.15, t->concentration / 4.882428, response_name,
-            fmt == CPL_FMT_MARKDOWN ? "**\n\n| " : "");
+    fprintf(out, "%s%s after %s at %.4g degC, %.3g lb/ft^2%s\n%s(pack response: %s)\n%s",
+            fmt == CPL_FMT_MARKDOWN ? "\n**" : "\n# ", what, tt, t->temperature - 273.15, t->concentration / 4.882428,
+            fmt == CPL_FMT_MARKDOWN ? "**" : "", fmt == CPL_FMT_MARKDOWN ? "\n" : "# ", response_name,
+            fmt == CPL_FMT_MARKDOWN ? "\n| " : "");
   else
     fprintf(out, "# %s after %s\n", what, tt);
   fprintf(out, fmt == CPL_FMT_TEXT ? "%9s%s%7s" : "%s%s%s", "psi", sep, "MPa");
