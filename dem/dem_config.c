@@ -228,5 +228,8 @@ pc_status dem_params_from_config(pc_cfg *cfg, dem_params *p)
 pc_status dem_cfg_check(pc_cfg *cfg)
 {
   dem_params p;
-  return dem_params_from_config(cfg, &p);
+  pc_status s = dem_params_from_config(cfg, &p);
+  /* a whole file of kind dem: every key must have been used */
+  pc_status u = pc_cfg_check_unknown(cfg);
+  return s != PC_OK ? s : u;
 }
