@@ -37,13 +37,20 @@ int pc_cpl_open_response(pc_cli_env *env, const char *surr_path, cpl_study *s, s
   pc_store *st = NULL;
   if (pc_store_open(env->ctx, surr_path, PC_STORE_READ, &st) != PC_OK) return pc_cli_fail(env, "opening the surrogate");
   pc_status r = sur_load(env->ctx, st, "/surrogate", sm);
+  char *src = NULL;
+  if (r == PC_OK && pc_store_get_attr_str(st, "/surrogate", "source", &src) != PC_OK) {
+    src = NULL;
+    pc_ctx_clear(env->ctx);
+  }
   pc_store_close(&st);
   if (r != PC_OK) return pc_cli_fail(env, "loading the surrogate (group /surrogate)");
   double lo[3], hi[3], smax;
   sur_model_domain(*sm, lo, hi, &smax);
   snprintf(name, name_size,
-           "surrogate %s (DEM-fitted; domain d %.3g-%.3g mm, sigma0 %.3g-%.3g MPa, m %.3g-%.3g, stress <= %.3g MPa)",
-           surr_path, lo[0] * 1e3, hi[0] * 1e3, lo[1] / 1e6, hi[1] / 1e6, lo[2], hi[2], smax / 1e6);
+           "surrogate %s (fitted to %.80s; domain d %.3g-%.3g mm, sigma0 %.3g-%.3g MPa, m %.3g-%.3g, stress <= %.3g MPa)",
+           surr_path, src ? src : "curves of unrecorded origin", lo[0] * 1e3, hi[0] * 1e3, lo[1] / 1e6, hi[1] / 1e6,
+           lo[2], hi[2], smax / 1e6);
+  if (src) pc_free(env->ctx, src, strlen(src) + 1);
   *resp = (cpl_response){cpl_response_surrogate, *sm, name};
   return PC_EXIT_OK;
 }
