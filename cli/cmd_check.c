@@ -39,6 +39,7 @@ static int run_check(pc_cli_env *env, void *vopts)
     return PC_EXIT_USAGE;
   }
   k->resolve(cfg);
+  pc_cfg_check_unknown(cfg); /* idempotent: no kind has to remember it */
   if (pc_cfg_ndiag(cfg) > 0) {
     pc_cfg_print_diags(cfg, stderr);
     pc_cfg_destroy(&cfg);

@@ -3,8 +3,10 @@
  * line to each list below. */
 #include "cli.h"
 
+extern const pc_cli_command pc_cmd_study;
 extern const pc_cli_command pc_cmd_check;
 extern const pc_cli_command pc_cmd_dem;
+extern const pc_cli_command pc_cmd_grid;
 extern const pc_cli_command pc_cmd_rank;
 extern const pc_cli_command pc_cmd_table;
 extern const pc_cli_command pc_cmd_fit;
@@ -13,8 +15,10 @@ extern const pc_cli_command pc_cmd_export;
 extern const pc_cli_command pc_cmd_single_particle;
 
 const pc_cli_command *const pc_cli_commands[] = {
+    &pc_cmd_study,
     &pc_cmd_check,
     &pc_cmd_dem,
+    &pc_cmd_grid,
     &pc_cmd_rank,
     &pc_cmd_table,
     &pc_cmd_fit,

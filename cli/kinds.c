@@ -9,6 +9,7 @@
 #include "grid.h"
 
 const pc_cli_kind pc_cli_kinds[] = {
+    {"study", "the end-to-end study: grid -> fit -> rank (names a grid and a rank config)", pc_study_cfg_check},
     {"dem", "one DEM oedometer scene", dem_cfg_check},
     {"single_particle", "single-particle crushing tests", dem_sp_cfg_check},
     {"rank", "ranking of candidate proppants over an operating life (coupling)", cpl_study_cfg_check},
