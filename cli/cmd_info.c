@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "grid.h"
 #include "pc_store.h"
 
 typedef struct {
@@ -265,6 +266,12 @@ static void print_summary(info_walk *w, const char *file)
     printf("run:      (no /run group: no run metadata written yet)\n");
   }
   count_points(w);
+  /* a grid's summary table, the one `propcond grid` prints at the end (dem/grid.h) */
+  char *gk = attr_text(w, "/", "pc_kind");
+  if (gk && strcmp(gk, "grid") == 0 && pc_store_exists(w->st, "/index") &&
+      dem_grid_print_store(w->st, stdout) != PC_OK)
+    pc_ctx_clear(w->ctx);
+  free_text(w->ctx, gk);
 }
 
 static int do_info(pc_cli_env *env, void *vopts)

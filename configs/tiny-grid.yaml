@@ -4,7 +4,7 @@
 kind: grid
 base: tiny-grid-base.yaml      # relative to this file
 axes:
-  particles.diameter: [0.5 mm, 0.6 mm]
+  particles.diameter: [0.55 mm, 0.6 mm]
   seed: [1, 2]
 summary:
   stresses: [5 MPa, 10 MPa, 20 MPa]

@@ -55,7 +55,9 @@ typedef struct {
    * summary: K/K0 against stress. */
   const char *records;
   const char *stress_column;
+  double stress_scale;         /* Pa per unit of the stress column (1e6 for MPa) */
   const char *perm_column;
+  int perm_is_ratio;           /* 1: the column is K/K0 already; 0: divide by the first row */
 } dem_grid_model;
 
 /* The DEM oedometer (dem/grid_dem.c). */

@@ -43,8 +43,10 @@ const dem_grid_model dem_grid_model_dem = {
     .seed = dem_model_seed,
     .run = dem_model_run,
     .records = "records",
-    .stress_column = "stress_platen",
-    .perm_column = "permeability",
+    .stress_column = "stress_platen_MPa",
+    .stress_scale = 1e6,
+    .perm_column = "k_over_k0",
+    .perm_is_ratio = 1,
 };
 
 pc_status dem_grid_cfg_check(pc_cfg *cfg)

@@ -119,12 +119,13 @@ static void point_kk0(dem_grid_writer *w, const char *group, double *out)
     if (strcmp(cols[c], m->perm_column) == 0) ck = c;
   }
   if (cs >= 0 && ck >= 0 && nr > 0) {
-    double k0 = d[ck];
+    double k0 = m->perm_is_ratio ? 1.0 : d[ck];
+    double sc = m->stress_scale > 0 ? m->stress_scale : 1.0;
     for (int k = 0; k < dem_grid_nstresses(g); k++) {
       double s = dem_grid_stress(g, k);
       /* first crossing of s, linear in between */
       for (size_t r = 1; r < nr; r++) {
-        double s0 = d[(r - 1) * nc + cs], s1 = d[r * nc + cs];
+        double s0 = sc * d[(r - 1) * nc + cs], s1 = sc * d[r * nc + cs];
         if (s0 <= s && s1 >= s && s1 > s0 && k0 > 0) {
           double t = (s - s0) / (s1 - s0);
           out[k] = ((1 - t) * d[(r - 1) * nc + ck] + t * d[r * nc + ck]) / k0;

@@ -82,7 +82,7 @@ static pc_status toy_run(pc_ctx *ctx, const void *vp, pc_store *st, const char *
 }
 
 static const dem_grid_model toy = {"toy", "toy-1", &toy_schema, sizeof(toy_params), toy_resolve, toy_seed,
-                                   toy_run, "records", "stress", "permeability"};
+                                   toy_run, "records", "stress", 1.0, "permeability", 0};
 
 /* ---- helpers ----------------------------------------------------------------- */
 
