@@ -210,7 +210,8 @@ pc_status dem_params_from_config(pc_cfg *cfg, dem_params *p)
                  dem_frm_scheme_names());
     return PC_ERR_CONFIG;
   }
-  snprintf(p->breakage.scheme, sizeof p->breakage.scheme, "%s", p->breakage_scheme);
+  /* length checked above */
+  memcpy(p->breakage.scheme, p->breakage_scheme, strlen(p->breakage_scheme) + 1);
   if (s != PC_OK) return s;
   if (p->breakage.enabled && !dem_frm_scheme_find(p->breakage.scheme)) {
     pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "breakage.scheme"), "breakage.scheme", "unknown scheme '%s' (allowed: %s)",
