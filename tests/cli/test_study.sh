@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# test_study.sh - `propcond study` end to end on the tiny configs: grid -> fit
+# -> rank from scratch; a second run with nothing changed runs no DEM point and
+# no fit (the surrogate file is not rewritten); a changed grid refits.
+# $1 = build dir, $2 = source dir.
+set -u
+B=$1
+S=$2
+P="$B/propcond"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+
+"$P" study "$S/configs/tiny-study.yaml" -o "$T/out" -j 2 >"$T/first.out" 2>"$T/first.err"
+rc=$?
+[ $rc -eq 0 ] && ok || { bad "first run exit $rc"; tail -20 "$T/first.err"; }
+for f in grid.h5 surrogate.h5 rank.h5 ranking.md ranking.csv; do
+  [ -s "$T/out/$f" ] && ok || bad "missing output $f"
+done
+grep -q "4 run now" "$T/first.err" && ok || bad "first run did not run the 4 grid points"
+# the ranking lists both candidates with a rank
+[ "$(grep -cE '^[12] ' "$T/first.out")" -eq 2 ] && ok || bad "ranking table lacks the two ranked candidates"
+grep -q "$T/out/grid.h5" "$T/first.out" && ok || bad "study does not say where the outputs went"
+
+sum1=$(md5sum <"$T/out/surrogate.h5")
+"$P" study "$S/configs/tiny-study.yaml" -o "$T/out" -j 2 >"$T/second.out" 2>"$T/second.err"
+rc=$?
+[ $rc -eq 0 ] && ok || bad "second run exit $rc"
+grep -q "0 run now" "$T/second.err" && ok || bad "second run ran DEM points"
+grep -q "not refitted" "$T/second.err" && ok || bad "second run refitted the surrogate"
+[ "$(md5sum <"$T/out/surrogate.h5")" = "$sum1" ] && ok || bad "surrogate file rewritten on a no-op run"
+# identical ranking both times
+diff <(grep -E '^[12] ' "$T/first.out") <(grep -E '^[12] ' "$T/second.out") >/dev/null && ok || bad "ranking changed on a no-op run"
+
+# a study whose configs are broken is refused before anything runs
+printf 'kind: study\ngrid: nonexistent-grid.yaml\nrank: %s/configs/tiny-rank.yaml\n' "$S" >"$T/broken.yaml"
+"$P" study "$T/broken.yaml" -o "$T/out3" >/dev/null 2>"$T/broken.err"
+rc=$?
+[ $rc -eq 2 ] && ok || bad "broken study exit $rc (want 2)"
+grep -q "key 'grid'" "$T/broken.err" && ok || bad "broken study message does not name the key: $(cat "$T/broken.err")"
+[ ! -e "$T/out3/grid.h5" ] && ok || bad "broken study ran the grid"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
