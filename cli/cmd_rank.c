@@ -131,6 +131,11 @@ static int run_rank(pc_cli_env *env, void *vopts)
     }
     if (pc_store_commit(&st) != PC_OK) rc = pc_cli_fail(env, "committing the store");
   }
+  /* a ranking of nothing is a failed run, though its table and store are kept */
+  if (rc == PC_EXIT_OK && nfail == s->ncand) {
+    fprintf(stderr, "propcond rank: error: no candidate could be evaluated\n");
+    rc = PC_EXIT_FAILED;
+  }
 out:
   if (e) {
     cpl_rank_free(ctx, e, s->ncand);
