@@ -7,7 +7,11 @@
 #    (more wall influence: the side wall is frictionless, as in the reference);
 #  - loaded to 35 MPa (the top of FORGE's effective closure stress with
 #    drawdown, FORGE.md) at the reference platen speed 0.1 m/s;
-#  - one record per 0.2 % strain instead of 0.05 %.
+#  - one record per 0.2 % strain instead of 0.05 %;
+#  - comminution limit 0.6 d (fragments break for two generations, not down to
+#    0.1 mm: the weak-sand points would otherwise take minutes each);
+#  - wall stiffness 10 GPa instead of 1 GPa: with E = 56 GPa grains, the 1 GPa
+#    linear wall lets small fragments through (the DEM stops such a run).
 kind: dem
 seed: 1
 cell:
@@ -21,6 +25,9 @@ contact:
   youngs_modulus: 56 GPa     # ceramic grains (DESIGN.md single-particle data)
   poisson_ratio: 0.2
   friction: 0.5
+wall:
+  stiffness: 10 GPa
+  shear_stiffness: 10 GPa
 loading:
   velocity: 0.1 m/s
   target_stress: 35 MPa
@@ -33,4 +40,4 @@ breakage:
   sigma0: 90 MPa
   d_ref: 0.5 mm
   weibull_m: 4
-  min_diameter: 0.1 mm
+  min_diameter: 0.25 mm

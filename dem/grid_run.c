@@ -626,7 +626,8 @@ pc_status dem_grid_run(pc_ctx *ctx, const dem_grid *g, const char *path, const d
   double t0 = pc_now(), start_unix = (double)time(NULL);
   for (;;) {
     pthread_mutex_lock(&p.mu);
-    while (p.taken == p.ndone && p.alive > 0) {
+    /* one timed wait per pass, so that the progress line also moves while points run */
+    if (p.taken == p.ndone && p.alive > 0) {
       struct timespec ts;
       clock_gettime(CLOCK_REALTIME, &ts);
       ts.tv_nsec += 250000000L;
@@ -668,14 +669,21 @@ pc_status dem_grid_run(pc_ctx *ctx, const dem_grid *g, const char *path, const d
       p.stop = 1;
       pthread_mutex_unlock(&p.mu);
     }
-    int left = p.ntodo - nrun - running - (p.stop ? 0 : 0);
+    int left = p.ntodo - nrun - running;
     if (left < 0) left = 0;
     (void)next;
-    char eta[32];
-    double per = nrun ? t_run / nrun : NAN;
-    fmt_eta(per * ((double)left + 0.5 * running) / (double)(jobs ? jobs : 1), eta, sizeof eta);
-    pc_progress_update(&prog, "grid: %d/%d done (%d cached), %d running, %d left, %d failed, %.1f s/point, ETA %s",
-                       cached + nrun, n, cached, running, left, nfail_now, per, eta);
+    /* ETA from the measured wall time per point: the points left, plus half of those running */
+    char eta[96];
+    if (nrun > 0) {
+      double per = t_run / nrun;
+      char t[32];
+      fmt_eta(per * ((double)left + 0.5 * running) / (double)(jobs ? jobs : 1), t, sizeof t);
+      snprintf(eta, sizeof eta, "%.1f s/point, ETA %s", per, t);
+    } else {
+      snprintf(eta, sizeof eta, "ETA after the first point");
+    }
+    pc_progress_update(&prog, "grid: %d/%d done (%d cached), %d running, %d left, %d failed, %s", cached + nrun, n,
+                       cached, running, left, nfail_now, eta);
     if (alive == 0 && p.taken == p.ndone) break;
   }
   if (!opts->quiet)
