@@ -41,8 +41,8 @@ static const char *const ho_units[HO_NCOLS] = {"s", "1", "1", "1", "1", "1", "Pa
 #define FRM_NBIN 3           /* thirds of the pack height, rings of the radius */
 #define FRM_MAX_ROUNDS 1000  /* cascade rounds within one check before resuming the load */
 
-/* A growable row-major table of doubles (grown only at begin and at events,
- * except the series, which doubles when full: a few times per run). */
+/* A growable row-major table of doubles: sized at begin, grown (doubled) only
+ * while replacing or holding, i.e. at breakage events. */
 typedef struct {
   double *v;
   long rows, cap;
@@ -79,6 +79,26 @@ static void table_free(pc_ctx *ctx, frm_table *t)
 {
   pc_free(ctx, t->v, (size_t)t->cap * (size_t)t->ncols * sizeof(double));
   t->v = NULL;
+}
+
+/* Room for `more` rows beyond the current ones (at most 200000 in all). */
+static pc_status table_reserve(pc_ctx *ctx, frm_table *t, double more)
+{
+  long need = t->rows + (long)fmin(fmax(more, 0) + 256, 200000);
+  if (need <= t->cap) return PC_OK;
+  double *g = pc_realloc(ctx, t->v, (size_t)t->cap * (size_t)t->ncols * sizeof(double),
+                         (size_t)need * (size_t)t->ncols * sizeof(double));
+  if (!g) return PC_ERR_NOMEM;
+  t->v = g;
+  t->cap = need;
+  return PC_OK;
+}
+
+/* Checks still to come until max_strain at the current step (for sizing the series). */
+static double checks_left(const dem_scene *s, double h0)
+{
+  double left = s->p.max_strain * h0 - (h0 - s->zp), per = fabs(s->p.loading_velocity) * s->dt * (double)s->p.breakage.check_every;
+  return per > 0 && left > 0 ? left / per : 0;
 }
 
 static pc_status table_append(pc_ctx *ctx, frm_table *t, const double *row)
@@ -167,7 +187,10 @@ pc_status dem_frm_begin(dem_scene *s)
   pc_rng_seed(&F->rng, (unsigned long long)s->p.seed ^ 0x6672616d656e7473ULL);
   F->h0 = s->zp;
   F->area = DEM_PI * s->Rc * s->Rc;
-  long ev_cap = s->n + 64, se_cap = 1024;
+  /* series: one row per check; sized for the whole load (to max_strain at the
+   * current step) and re-sized when a round changes the step, so that it grows
+   * only at breakage events */
+  long ev_cap = s->n + 64, se_cap = 256 + (long)fmin(checks_left(s, F->h0), 200000);
   if (table_init(ctx, &F->ev, EV_NCOLS, ev_cap) || table_init(ctx, &F->se, SE_NCOLS, se_cap) ||
       table_init(ctx, &F->ho, HO_NCOLS, 256)) {
     dem_frm_destroy(s);
@@ -514,7 +537,8 @@ pc_status dem_frm_check(dem_scene *s, int *n_broken)
   double vp = s->vp;
   s->vp = 0; /* hold the platen */
   pc_status st = PC_OK;
-  for (int round = 0; nc > 0 && round < FRM_MAX_ROUNDS; round++) {
+  int round;
+  for (round = 0; nc > 0 && round < FRM_MAX_ROUNDS; round++) {
     double stress0 = platen_stress(s, F);
     st = ensure_forces(s);
     if (st != PC_OK) goto out;
@@ -531,6 +555,8 @@ pc_status dem_frm_check(dem_scene *s, int *n_broken)
     *n_broken += (int)done;
     F->st.rounds++;
     dem_scene_refresh_sizes(s); /* time step for the new smallest particle */
+    st = table_reserve(s->ctx, &F->se, checks_left(s, F->h0));
+    if (st != PC_OK) goto out;
     st = ensure_forces(s);       /* one rebuild for the whole round */
     if (st != PC_OK) goto out;
     double e1 = s->e_elastic + dem_kinetic_energy(s);
@@ -539,6 +565,9 @@ pc_status dem_frm_check(dem_scene *s, int *n_broken)
     st = collect(s, &nc);
     if (st != PC_OK) goto out;
   }
+  if (nc > 0)
+    pc_log(s->ctx, PC_LOG_WARN, "breakage: %ld particles still overloaded after %d rounds at strain %g; loading resumes",
+           nc, round, strain_now(s, F));
 out:
   s->vp = vp;
   return st;
