@@ -6,11 +6,22 @@
  * those loading steps are timed.
  *   build-dem/bench/dem_throughput [steps]        (default 5000)
  * Figures and the machine they came from: docs/performance.md. */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
 
 #include "dem_internal.h"
+
+/* Thread CPU time, s: the development host is shared, so CPU time says more
+ * than wall time about the engine. */
+static double cpu_now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static int bench(const char *name, double cell_d, double cell_h, long steps, int quick_prep)
 {
@@ -42,17 +53,18 @@ static int bench(const char *name, double cell_d, double cell_h, long steps, int
   s->g = p.gravity;
   s->vp = -p.loading_velocity;
   dem_counters c0 = s->cnt;
-  double t1 = pc_now();
+  double t1 = pc_now(), c1 = cpu_now();
   if (dem_steps(s, steps) != PC_OK) {
     fprintf(stderr, "%s: %s\n", name, ctx.msg);
     dem_scene_destroy(&s);
     return 1;
   }
-  double tl = pc_now() - t1;
+  double tl = pc_now() - t1, cl = cpu_now() - c1;
   double det = s->cnt.detect.total - c0.detect.total, frc = s->cnt.force.total - c0.force.total;
   double itg = s->cnt.integrate.total - c0.integrate.total;
-  printf("| %-9s | %7ld | %6.2f x %4.2f mm | %6ld | %8.2f | %10.3g | %5.1f %% | %5.1f %% | %5.1f %% | %4ld | %6.1f |\n",
-         name, s->n, cell_d * 1e3, cell_h * 1e3, steps, tl, (double)s->n * (double)steps / tl, 100 * det / tl,
+  printf("| %-9s | %7ld | %6.2f x %4.2f mm | %6ld | %8.2f | %8.2f | %10.3g | %10.3g | %5.1f %% | %5.1f %% | %5.1f %% | %4ld | %6.1f |\n",
+         name, s->n, cell_d * 1e3, cell_h * 1e3, steps, tl, cl, (double)s->n * (double)steps / tl,
+         (double)s->n * (double)steps / cl, 100 * det / tl,
          100 * frc / tl, 100 * itg / tl, s->cnt.nbr_builds - c0.nbr_builds, tprep);
   dem_scene_destroy(&s);
   return 0;
@@ -61,8 +73,9 @@ static int bench(const char *name, double cell_d, double cell_h, long steps, int
 int main(int argc, char **argv)
 {
   long steps = argc > 1 ? atol(argv[1]) : 5000;
-  printf("| scene     |       N |  cell D x H       |  steps | loading s | particle-steps/s | detect | forces | integr. | builds | prep s |\n");
-  printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  printf("| scene | N | cell D x H | steps | loading wall s | loading CPU s | particle-steps/s (wall) | particle-steps/CPU-s "
+         "| detect | forces | integr. | builds | prep wall s |\n");
+  printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   int bad = 0;
   setvbuf(stdout, NULL, _IOLBF, 0);
   bad |= bench("reference", 10e-3, 2e-3, steps, 0);
