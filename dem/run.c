@@ -319,6 +319,10 @@ static pc_status run_core(pc_ctx *ctx, const dem_params *p, pc_store *st, const 
   rec.h0 = s->zp;
   rec.t0 = s->time;
   rec.step0 = s->cnt.steps;
+  if (p->breakage.enabled) { /* FRM bookkeeping from the start of loading (frm.h) */
+    r = dem_frm_begin(s);
+    if (r != PC_OK) goto out;
+  }
   double tl0 = pc_now();
   r = load(s, &rec, st, group, cb, cb_ud, wall0, sum);
   double tl = pc_now() - tl0;
@@ -359,6 +363,7 @@ out:;
     return r0;
   }
   if (rec.nrec > 0) w = write_records(s, st, group, &rec);
+  if (w == PC_OK && s) w = dem_frm_write(s, st, group); /* group/breakage (frm.h); no-op when unbreakable */
   struct { const char *k; double v; } a[] = {
       {"e0", sum->e0}, {"h0_m", sum->h0}, {"steps_prep", (double)sum->steps_prep},
       {"steps_load", (double)sum->steps_load}, {"steps", (double)(sum->steps_prep + sum->steps_load)},
