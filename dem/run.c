@@ -102,17 +102,18 @@ static pc_status write_snapshot(dem_scene *s, pc_store *st, const char *group, i
   for (long i = 0; i < n; i++)
     for (long q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++)
       if (s->fn[q] > 0) m++;
-  size_t bytes = (size_t)(n * 6 + n * 2 + m + 4) * sizeof(double) + (size_t)(2 * m + n + 2) * sizeof(long);
+  size_t bytes = (size_t)(n * 6 + n * 2 + m + 4) * sizeof(double) + (size_t)(2 * m + 2 * n + 2) * sizeof(long);
   double *buf = pc_malloc(ctx, bytes);
   if (!buf) return PC_ERR_NOMEM;
   double *pos = buf, *vel = pos + 3 * n, *rad = vel + 3 * n, *fmx = rad + n, *cf = fmx + n;
-  long *pairs = (long *)(cf + m + 1), *ids = pairs + 2 * m + 1;
+  long *pairs = (long *)(cf + m + 1), *ids = pairs + 2 * m + 1, *verts = ids + n;
   double A = DEM_PI * s->Rc * s->Rc;
   for (long i = 0; i < n; i++) {
     pos[3 * i] = s->x[i], pos[3 * i + 1] = s->y[i], pos[3 * i + 2] = s->z[i];
     vel[3 * i] = s->vx[i], vel[3 * i + 1] = s->vy[i], vel[3 * i + 2] = s->vz[i];
     rad[i] = s->r[i];
     ids[i] = s->id[i];
+    verts[i] = i; /* XDMF Polyvertex connectivity: ParaView makes no vertex cells without it */
     /* largest normal contact force, walls included (recomputed from overlaps) */
     double f = 0, d;
     if ((d = s->r[i] - s->z[i]) > 0 && s->kw_per_r * s->r[i] * d > f) f = s->kw_per_r * s->r[i] * d;
@@ -142,6 +143,7 @@ static pc_status write_snapshot(dem_scene *s, pc_store *st, const char *group, i
   if (r == PC_OK) snprintf(p, sizeof p, "%s/radius", g), r = pc_store_write_doubles(st, p, "m", (size_t)n, rad);
   if (r == PC_OK) snprintf(p, sizeof p, "%s/max_contact_force", g), r = pc_store_write_doubles(st, p, "N", (size_t)n, fmx);
   if (r == PC_OK) snprintf(p, sizeof p, "%s/id", g), r = pc_store_write_longs(st, p, (size_t)n, ids);
+  if (r == PC_OK) snprintf(p, sizeof p, "%s/vertices", g), r = pc_store_write_longs(st, p, (size_t)n, verts);
   if (r == PC_OK) snprintf(p, sizeof p, "%s/contacts", g), r = pc_store_write_longs(st, p, (size_t)(2 * m), pairs);
   if (r == PC_OK) snprintf(p, sizeof p, "%s/contact_force", g), r = pc_store_write_doubles(st, p, "N", (size_t)m, cf);
   if (r == PC_OK) r = pc_store_attr_double(st, g, "stress_platen_Pa", s->wall_f[DEM_WALL_PLATEN] / A);
@@ -452,7 +454,9 @@ pc_status dem_write_xdmf(pc_ctx *ctx, const char *h5_path, const char *group, co
     fprintf(f, "    <Time Value=\"%.6g\"/>\n", stress * 1e-6);
     /* particles: one vertex each */
     fprintf(f, "    <Grid Name=\"particles\" GridType=\"Uniform\">\n");
-    fprintf(f, "     <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%ld\" NodesPerElement=\"1\"/>\n", np);
+    fprintf(f, "     <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%ld\" NodesPerElement=\"1\">\n"
+               "      <DataItem Dimensions=\"%ld\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">%s:%s/vertices</DataItem>\n"
+               "     </Topology>\n", np, np, base, sg);
     fprintf(f, "     <Geometry GeometryType=\"XYZ\">\n      <DataItem Dimensions=\"%ld 3\" NumberType=\"Float\" "
                "Precision=\"8\" Format=\"HDF\">%s:%s/positions</DataItem>\n     </Geometry>\n", np, base, sg);
     const char *sc[][2] = {{"radius", "radius"}, {"max_contact_force", "max_contact_force"}};
