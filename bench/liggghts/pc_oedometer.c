@@ -10,24 +10,27 @@
  * growth; the force, neighbour and step code timed here is the engine's own.
  *
  * usage: pc_oedometer key=value ... (keys: data N D H e_loose dt g g_settle
- *        v_load n_settle n_load print_every z_cloud dump prepare seed)
+ *        v_load n_settle n_load print_every z_cloud z_start dump prepare seed threads)
+ * z_start > 0 puts the platen there for the loading instead of on the pack.
  * prepare=1 ignores data and the phases: it runs the engine's own pack
  * preparation (dem_pack_prepare: the `propcond dem` pack at e0) and writes
  * it to dump, with the box of a cloud at e_loose, for the curve comparison.
  * dump=path writes the settled pack (same format and box as data) before the
  * loading starts: the driver loads it into both codes to compare the curves
  * from one and the same pack. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "dem_internal.h"
 
 typedef struct {
   const char *data, *dump;
-  long N, n_settle, n_load, print_every, prepare, seed;
-  double D, H, e_loose, dt, g, g_settle, v_load, z_cloud;
+  long N, n_settle, n_load, print_every, prepare, seed, threads;
+  double D, H, e_loose, dt, g, g_settle, v_load, z_cloud, z_start;
 } opts;
 
 static int parse(int argc, char **argv, opts *o)
@@ -45,6 +48,7 @@ static int parse(int argc, char **argv, opts *o)
     else if (!strcmp(k, "n_settle")) o->n_settle = atol(v);
     else if (!strcmp(k, "prepare")) o->prepare = atol(v);
     else if (!strcmp(k, "seed")) o->seed = atol(v);
+    else if (!strcmp(k, "threads")) o->threads = atol(v);
     else if (!strcmp(k, "n_load")) o->n_load = atol(v);
     else if (!strcmp(k, "print_every")) o->print_every = atol(v);
     else if (!strcmp(k, "D")) o->D = atof(v);
@@ -55,6 +59,7 @@ static int parse(int argc, char **argv, opts *o)
     else if (!strcmp(k, "g_settle")) o->g_settle = atof(v);
     else if (!strcmp(k, "v_load")) o->v_load = atof(v);
     else if (!strcmp(k, "z_cloud")) o->z_cloud = atof(v);
+    else if (!strcmp(k, "z_start")) o->z_start = atof(v);
     else return fprintf(stderr, "pc_oedometer: unknown key '%s'\n", k), 1;
   }
   if ((!o->data && !o->prepare) || o->N <= 0 || o->D <= 0 || o->H <= 0 || o->dt <= 0)
@@ -106,6 +111,15 @@ static void dump_pack(const dem_scene *s, FILE *f)
             s->m[i] / (4.0 / 3.0 * DEM_PI * pow(s->r[i], 3)), s->x[i], s->y[i], s->z[i]);
 }
 
+/* CPU seconds of the whole process (all threads): beside the wall clock,
+ * a measure that other processes on a shared machine disturb less. */
+static double cpu_now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static pc_status run(pc_ctx *ctx, const opts *o)
 {
   dem_params p;
@@ -119,6 +133,11 @@ static pc_status run(pc_ctx *ctx, const opts *o)
   p.gravity = o->g;
   p.loading_velocity = o->v_load;
   if (o->seed) p.seed = o->seed;
+#ifdef DEM_THREAD_MIN_N /* an engine with the threaded step loop */
+  p.threads = o->threads > 1 ? (int)o->threads : 1;
+#else
+  if (o->threads > 1) fprintf(stderr, "pc_oedometer: this engine has no threads; running serially\n");
+#endif
   dem_scene *s = NULL;
   PC_TRY(dem_scene_create(ctx, &p, &s));
   pc_status st;
@@ -152,11 +171,11 @@ static pc_status run(pc_ctx *ctx, const opts *o)
   s->g = o->g_settle;
   s->zp = o->z_cloud;
   s->vp = 0;
-  double t0 = pc_now();
+  double t0 = pc_now(), c0 = cpu_now();
   st = dem_steps(s, o->n_settle);
-  double t_settle = pc_now() - t0;
+  double t_settle = pc_now() - t0, c_settle = cpu_now() - c0;
   if (st != PC_OK) goto done;
-  printf("PHASE settle %ld %.6f\n", o->n_settle, t_settle);
+  printf("PHASE settle %ld %.6f %.6f\n", o->n_settle, t_settle, c_settle);
   if (o->dump) {
     FILE *f = fopen(o->dump, "w");
     if (!f) {
@@ -169,19 +188,19 @@ static pc_status run(pc_ctx *ctx, const opts *o)
 
   /* loading: platen on the pack's top, true gravity */
   s->g = o->g;
-  s->zp = dem_pack_top(s);
+  s->zp = o->z_start > 0 ? o->z_start : dem_pack_top(s);
   s->vp = -o->v_load;
   printf("PLATEN_START %.12g\n", s->zp);
-  double t_load = 0;
+  double t_load = 0, c_load = 0;
   for (long k = 0; k < o->n_load; k += o->print_every) {
     long m = o->n_load - k < o->print_every ? o->n_load - k : o->print_every;
-    t0 = pc_now();
+    t0 = pc_now(), c0 = cpu_now();
     st = dem_steps(s, m);
-    t_load += pc_now() - t0;
+    t_load += pc_now() - t0, c_load += cpu_now() - c0;
     if (st != PC_OK) goto done;
     printf("CURVE %.12g %.12g\n", s->zp, s->wall_f[DEM_WALL_PLATEN]);
   }
-  printf("PHASE load %ld %.6f\n", o->n_load, t_load);
+  printf("PHASE load %ld %.6f %.6f\n", o->n_load, t_load, c_load);
   printf("COUNTERS nbr_builds %ld detect %.6f force %.6f integrate %.6f\n", s->cnt.nbr_builds,
          s->cnt.detect.total, s->cnt.force.total, s->cnt.integrate.total);
 done:
