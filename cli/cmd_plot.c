@@ -1,0 +1,224 @@
+/* cmd_plot.c - `propcond plot STORE.h5 [STORE2.h5 ...] [-o DIR] [--format F]`:
+ * looks at what each store holds (root pc_kind, or its tables) and draws every
+ * figure that fits it with gnuplot, keeping each figure's .gp script and .dat
+ * data beside the image. Several DEM stores are overlaid; a surrogate with
+ * its grid gives the parity plot. Figures: cli/plot_dem.c, cli/plot_cpl.c. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "pc_store.h"
+#include "plot_gp.h"
+
+typedef struct {
+  pc_cli_common common;
+  const char *format;        /* --format png|svg|pdf */
+  const char *work_precision; /* --work-precision FILE.md */
+} plot_opts;
+
+typedef enum { K_UNKNOWN, K_DEM, K_GRID, K_SURROGATE, K_RANK, K_TABLE, K_SINGLE, K_FIDELITY } store_kind;
+static const char *const kind_names[] = {"unknown", "dem", "grid", "surrogate", "rank", "table", "single_particle", "fidelity"};
+
+/* pc_kind when the writer set it; otherwise what the store's tables say
+ * (the rank, table and single-particle writers set none). */
+static store_kind kind_of(pc_store *st)
+{
+  char k[64];
+  plot_attr_s(st, "/", "pc_kind", k, sizeof k);
+  for (int i = 1; i < (int)(sizeof kind_names / sizeof kind_names[0]); i++)
+    if (strcmp(k, kind_names[i]) == 0) return (store_kind)i;
+  if (strcmp(k, "single") == 0) return K_SINGLE;
+  if (pc_store_exists(st, "/rank/ranking")) return K_RANK;
+  if (pc_store_exists(st, "/table/conductivity_t0")) return K_TABLE;
+  if (pc_store_exists(st, "/single/tests")) return K_SINGLE;
+  if (pc_store_exists(st, "/surrogate/meta")) return K_SURROGATE;
+  if (pc_store_exists(st, "/run/records")) return K_DEM;
+  return K_UNKNOWN;
+}
+
+/* mkdir -p */
+static int make_dir(const char *path)
+{
+  char p[4096];
+  snprintf(p, sizeof p, "%s", path);
+  for (char *s = p + 1; *s; s++) {
+    if (*s != '/') continue;
+    *s = '\0';
+    if (mkdir(p, 0777) != 0 && errno != EEXIST) return -1;
+    *s = '/';
+  }
+  if (mkdir(p, 0777) != 0 && errno != EEXIST) return -1;
+  struct stat sb;
+  return stat(p, &sb) == 0 && S_ISDIR(sb.st_mode) ? 0 : -1;
+}
+
+static int run_plot(pc_cli_env *env, void *vopts)
+{
+  plot_opts *o = vopts;
+  int n = o->common.npos;
+  const char *fmt = o->format ? o->format : "png";
+  if (strcmp(fmt, "png") && strcmp(fmt, "svg") && strcmp(fmt, "pdf")) {
+    fprintf(stderr, "propcond plot: --format '%s': allowed png, svg, pdf\n", fmt);
+    return PC_EXIT_USAGE;
+  }
+  if (n == 0 && !o->work_precision) {
+    fprintf(stderr, "propcond plot: missing argument: a store (usage: propcond plot STORE.h5 [STORE2.h5 ...] [-o DIR])\n");
+    return PC_EXIT_USAGE;
+  }
+  /* open every store first: a foreign or missing file is a usage error (2)
+   * before anything is drawn */
+  pc_store *st[8] = {NULL};
+  store_kind kind[8] = {K_UNKNOWN};
+  int rc = PC_EXIT_OK;
+  for (int i = 0; i < n; i++) {
+    if (pc_store_open(env->ctx, o->common.pos[i], PC_STORE_READ, &st[i]) != PC_OK) {
+      fprintf(stderr, "propcond plot: error: %s\n", env->ctx->msg);
+      rc = PC_EXIT_USAGE;
+      break;
+    }
+    kind[i] = kind_of(st[i]);
+    pc_ctx_clear(env->ctx);
+    if (kind[i] == K_UNKNOWN || kind[i] == K_FIDELITY) {
+      char k[64];
+      plot_attr_s(st[i], "/", "pc_kind", k, sizeof k);
+      fprintf(stderr, "propcond plot: error: %s: nothing to draw for a store of kind '%s' (this build draws dem, grid, "
+                      "surrogate, rank, table and single_particle stores)\n",
+              o->common.pos[i], k[0] ? k : "(not set)");
+      rc = PC_EXIT_USAGE;
+      break;
+    }
+  }
+  int ndem = 0, nsur = 0, ngrid = 0;
+  for (int i = 0; i < n && rc == PC_EXIT_OK; i++) {
+    ndem += kind[i] == K_DEM;
+    nsur += kind[i] == K_SURROGATE;
+    ngrid += kind[i] == K_GRID;
+    for (int j = 0; j < i; j++)
+      if (kind[i] == kind[j] && kind[i] != K_DEM) {
+        fprintf(stderr, "propcond plot: error: %s and %s are both %s stores: only DEM runs are overlaid; plot them one at a "
+                        "time (with different -o directories)\n",
+                o->common.pos[j], o->common.pos[i], kind_names[kind[i]]);
+        rc = PC_EXIT_USAGE;
+      }
+  }
+  (void)nsur;
+  (void)ngrid;
+  const char *gnuplot = getenv("PROPCOND_GNUPLOT");
+  if (!gnuplot || !*gnuplot) gnuplot = "gnuplot";
+  if (rc == PC_EXIT_OK && !plot_have_gnuplot(gnuplot)) {
+    fprintf(stderr, "propcond plot: error: gnuplot not found ('%s' in PATH): install the Debian package gnuplot-nox "
+                    "(apt-get install gnuplot-nox, or tools/install-deps)\n",
+            gnuplot);
+    rc = PC_EXIT_FAILED;
+  }
+  char dir[4096];
+  if (o->common.output)
+    snprintf(dir, sizeof dir, "%s", o->common.output);
+  else if (n > 0) {
+    const char *f = o->common.pos[0];
+    size_t len = strlen(f);
+    if (len > 3 && strcmp(f + len - 3, ".h5") == 0) len -= 3;
+    snprintf(dir, sizeof dir, "%.*s-plots", (int)len, f);
+  } else
+    snprintf(dir, sizeof dir, "plots");
+  if (rc == PC_EXIT_OK && make_dir(dir) != 0) {
+    fprintf(stderr, "propcond plot: error: cannot create the output directory %s: %s\n", dir, strerror(errno));
+    rc = PC_EXIT_FAILED;
+  }
+  plot_env pe = {.ctx = env->ctx, .dir = dir, .format = fmt, .gnuplot = gnuplot, .timeout_s = 60,
+                 .quiet = o->common.quiet, .verbose = o->common.verbose};
+  const char *t = getenv("PROPCOND_PLOT_TIMEOUT");
+  if (t && *t) pe.timeout_s = (unsigned)strtoul(t, NULL, 10);
+  int problems = 0;
+  if (rc == PC_EXIT_OK) {
+    if (!pe.quiet) printf("propcond plot: figures in %s/\n", dir);
+    if (ndem) {
+      pc_store *ds[8];
+      const char *df[8];
+      int k = 0;
+      for (int i = 0; i < n; i++)
+        if (kind[i] == K_DEM) ds[k] = st[i], df[k++] = o->common.pos[i];
+      problems += plot_dem_runs(&pe, ds, df, k) < 0;
+    }
+    pc_store *grid = NULL;
+    const char *grid_file = NULL;
+    for (int i = 0; i < n; i++)
+      if (kind[i] == K_GRID) grid = st[i], grid_file = o->common.pos[i];
+    for (int i = 0; i < n; i++) {
+      const char *file = o->common.pos[i];
+      int r = 0;
+      switch (kind[i]) {
+      case K_GRID: r = plot_grid(&pe, st[i], file); break;
+      case K_SURROGATE: r = plot_surrogate(&pe, st[i], file, grid, grid_file); break;
+      case K_RANK: r = plot_rank(&pe, st[i], file); break;
+      case K_TABLE: r = plot_table(&pe, st[i], file); break;
+      case K_SINGLE: r = plot_single(&pe, st[i], file); break;
+      default: break;
+      }
+      problems += r < 0;
+    }
+    if (o->work_precision) {
+      int r = plot_work_precision(&pe, o->work_precision);
+      if (r == -2) {
+        rc = PC_EXIT_USAGE;
+      } else
+        problems += r < 0;
+    }
+  }
+  for (int i = 0; i < n; i++) pc_store_close(&st[i]);
+  if (rc != PC_EXIT_OK) return rc;
+  if (!pe.quiet)
+    printf("propcond plot: %d figure%s drawn%s; each has its NAME.gp and NAME.dat beside it "
+           "(cd %s && gnuplot NAME.gp redraws one)\n",
+           pe.drawn, pe.drawn == 1 ? "" : "s", pe.failed ? "" : "", dir);
+  if (pe.failed || problems) {
+    fprintf(stderr, "propcond plot: error: %d figure%s could not be drawn (see above)\n", pe.failed + problems,
+            pe.failed + problems == 1 ? "" : "s");
+    return PC_EXIT_FAILED;
+  }
+  if (pe.drawn == 0) {
+    fprintf(stderr, "propcond plot: error: nothing was drawn\n");
+    return PC_EXIT_FAILED;
+  }
+  return PC_EXIT_OK;
+}
+
+static const pc_cli_opt plot_options[] = {
+    {0, "format", PC_OPT_STRING, offsetof(plot_opts, format), "F", "png (default, 800x600), svg or pdf"},
+    {0, "work-precision", PC_OPT_STRING, offsetof(plot_opts, work_precision), "FILE.md",
+     "also draw the integrators' work-precision diagram from bench/work_precision's tables (docs/performance.md)"},
+};
+
+const pc_cli_command pc_cmd_plot = {
+    .name = "plot",
+    .summary = "draw the figures that fit a result store (gnuplot): curves, maps, rankings",
+    .usage = "STORE.h5 [STORE2.h5 ...] [-o DIR] [--format png|svg|pdf] [--work-precision FILE.md]",
+    .description =
+        "Looks at what each store holds and draws every figure that fits it into DIR\n"
+        "(default STORE-plots/), each as NAME.png (or .svg/.pdf) beside the gnuplot script\n"
+        "NAME.gp and its data NAME.dat: edit the script and run `gnuplot NAME.gp` in DIR to\n"
+        "restyle a figure.\n"
+        "  dem run: stress-strain (raw series faint, equilibrium bold when breakage is on),\n"
+        "           K/K0-stress, void ratio-log stress, particles and coordination-strain,\n"
+        "           PSD first/last snapshot, breakage by height and radius. Several DEM\n"
+        "           stores are overlaid (propcond plot u.h5 b.h5: unbreakable vs breakable).\n"
+        "  grid:    K/K0-stress for every point, coloured by strength, a panel per size.\n"
+        "  surrogate: error per stress band; parity against the DEM curves of its grid\n"
+        "           (found from /surrogate@source, or given: propcond plot sur.h5 grid.h5).\n"
+        "  rank:    conductivity-log time per candidate; size x strength map of the metric.\n"
+        "  table:   conductivity-closure stress per candidate, one figure per time.\n"
+        "  single_particle: survival probability of the strengths with the Weibull fit.\n"
+        "gnuplot (Debian: gnuplot-nox) runs as a child process, at most 60 s a figure\n"
+        "(PROPCOND_PLOT_TIMEOUT=<s>; PROPCOND_GNUPLOT=<path> picks the executable).\n"
+        "A file that is not a propcond store: exit 2; gnuplot missing or failing: exit 1.",
+    .opts = plot_options,
+    .nopts = (int)(sizeof plot_options / sizeof plot_options[0]),
+    .opts_size = sizeof(plot_opts),
+    .min_pos = 0,
+    .max_pos = 8,
+    .run = run_plot,
+};
