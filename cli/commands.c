@@ -13,6 +13,7 @@ extern const pc_cli_command pc_cmd_fit;
 extern const pc_cli_command pc_cmd_info;
 extern const pc_cli_command pc_cmd_export;
 extern const pc_cli_command pc_cmd_single_particle;
+extern const pc_cli_command pc_cmd_plot;
 
 const pc_cli_command *const pc_cli_commands[] = {
     &pc_cmd_study,
@@ -25,5 +26,6 @@ const pc_cli_command *const pc_cli_commands[] = {
     &pc_cmd_info,
     &pc_cmd_export,
     &pc_cmd_single_particle,
+    &pc_cmd_plot,
     NULL,
 };
