@@ -14,6 +14,7 @@ extern const pc_cli_command pc_cmd_info;
 extern const pc_cli_command pc_cmd_export;
 extern const pc_cli_command pc_cmd_single_particle;
 extern const pc_cli_command pc_cmd_plot;
+extern const pc_cli_command pc_cmd_fidelity;
 
 const pc_cli_command *const pc_cli_commands[] = {
     &pc_cmd_study,
@@ -27,5 +28,6 @@ const pc_cli_command *const pc_cli_commands[] = {
     &pc_cmd_export,
     &pc_cmd_single_particle,
     &pc_cmd_plot,
+    &pc_cmd_fidelity,
     NULL,
 };

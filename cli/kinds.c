@@ -7,6 +7,7 @@
 #include "dem.h"
 #include "frm_single.h"
 #include "grid.h"
+#include "sur_fidelity.h"
 
 const pc_cli_kind pc_cli_kinds[] = {
     {"study", "the end-to-end study: grid -> fit -> rank (names a grid and a rank config)", pc_study_cfg_check},
@@ -15,6 +16,7 @@ const pc_cli_kind pc_cli_kinds[] = {
     {"rank", "ranking of candidate proppants over an operating life (coupling)", cpl_study_cfg_check},
     {"table", "conductivity tables of candidate proppants (coupling)", cpl_study_cfg_check},
     {"grid", "DEM-backed parameter grid (every point validated as a dem scene)", dem_grid_cfg_check},
+    {"fidelity", "error against run time: every fidelity against the full DEM (propcond fidelity)", sur_fid_cfg_check},
     {NULL, NULL, NULL},
 };
 

@@ -1,0 +1,600 @@
+/* sur_fidelity.c - error against run time (sur_fidelity.h): the `kind:
+ * fidelity` config, the grids of its DEM fidelities (generated grid configs
+ * run by dem/grid.h's runner, so points are hashed and cached), DEM curves
+ * sampled at stresses, and RMSE / max errors. */
+#define _XOPEN_SOURCE 700 /* realpath */
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dem.h"
+#include "sur_fidelity.h"
+
+/* ---- config ---------------------------------------------------------------- */
+
+typedef struct {
+  char base[PC_STR_MAX];
+  pc_list seeds;
+  pc_list stresses;
+  long jobs;
+} fid_top;
+
+#define TOFF(f) offsetof(fid_top, f)
+static const pc_key top_keys[] = {
+    {"base", PC_KEY_STRING, NULL, 0, -1, NULL, TOFF(base), NULL,
+     "the reference scene: a `kind: dem` file, relative to this file"},
+    {"seeds", PC_KEY_REAL_LIST, NULL, 0, 9.2e18, NULL, TOFF(seeds), NULL,
+     "seeds of the reference DEM (its curve is the mean over them)"},
+    {"stresses", PC_KEY_QUANTITY_LIST, "Pa", 1, 1e11, NULL, TOFF(stresses), NULL,
+     "axial stresses at which every fidelity is compared with the reference"},
+    {"jobs", PC_KEY_INT, NULL, 0, 4096, "0", TOFF(jobs), NULL, "DEM worker threads (0: all cores; -j overrides)"},
+};
+static const pc_schema top_schema = {"fidelity", top_keys, sizeof top_keys / sizeof top_keys[0]};
+
+typedef struct {
+  char name[PC_STR_MAX];
+  int model;
+  char what[PC_STR_MAX];
+  pc_list seeds;
+  char grid[PC_STR_MAX];
+  char surrogate[PC_STR_MAX];
+  char form[PC_STR_MAX];
+  char interp[PC_STR_MAX];
+  double hertz_c, beta, e_lim;
+  int crushing;
+} fid_item;
+
+#define IOFF(f) offsetof(fid_item, f)
+static const pc_key item_keys[] = {
+    {"name", PC_KEY_STRING, NULL, 0, -1, NULL, IOFF(name), NULL, "the fidelity's name (a row of the table)"},
+    {"model", PC_KEY_ENUM, NULL, 0, 2, "dem", IOFF(model), "dem|surrogate|analytic",
+     "dem: the base scene with `set` overrides; surrogate: fitted model; analytic: no DEM"},
+    {"seeds", PC_KEY_REAL_LIST, NULL, 0, 9.2e18, "[]", IOFF(seeds), NULL,
+     "dem: seeds of this fidelity's curve, mean over them (default: the reference's)"},
+    {"form", PC_KEY_STRING, NULL, 0, -1, "auto", IOFF(form), NULL, "surrogate fit: curve form or auto"},
+    {"interp", PC_KEY_STRING, NULL, 0, -1, "auto", IOFF(interp), NULL, "surrogate fit: interpolator or auto"},
+    {"hertz_c", PC_KEY_REAL, NULL, 0, 1e4, "0", IOFF(hertz_c), NULL,
+     "analytic: coefficient of the Hertzian strain (s'/E*)^(2/3) (default: the coupling's)"},
+    {"beta", PC_KEY_REAL, NULL, 1e-6, 1e3, "1", IOFF(beta), NULL,
+     "analytic: grain stress / pack stress (default: the coupling's)"},
+    {"e_lim", PC_KEY_REAL, NULL, 0, 20, "0", IOFF(e_lim), NULL,
+     "analytic: void ratio a fully compacted pack tends to (default: the coupling's)"},
+    {"crushing", PC_KEY_BOOL, NULL, 0, 1, "false", IOFF(crushing), NULL,
+     "analytic: Weibull crushing and fines on (false: unbreakable compression law)"},
+};
+static const pc_schema item_schema = {"fidelity", item_keys, sizeof item_keys / sizeof item_keys[0]};
+
+static void dir_of(const char *path, char *dir, size_t cap)
+{
+  const char *slash = path ? strrchr(path, '/') : NULL;
+  if (!slash) snprintf(dir, cap, ".");
+  else snprintf(dir, cap, "%.*s", (int)(slash - path), path);
+}
+
+static void rel_path(const pc_cfg *cfg, const char *rel, char *out, size_t cap)
+{
+  if (rel[0] == '/') {
+    snprintf(out, cap, "%s", rel);
+    return;
+  }
+  char dir[PC_STR_MAX * 2];
+  dir_of(pc_cfg_filename(cfg), dir, sizeof dir);
+  int w = snprintf(out, cap, "%s/%s", dir, rel);
+  if (w < 0 || (size_t)w >= cap) snprintf(out, cap, "%s", rel); /* too long: the schema's strings are shorter */
+}
+
+/* Plain YAML scalars only (they go into generated flow maps and --set texts). */
+static int plain_scalar(const char *s)
+{
+  if (!s || !s[0]) return 0;
+  for (const char *p = s; *p; p++)
+    if (strchr(",[]{}#\"'\n", *p)) return 0;
+  return 1;
+}
+
+/* Text of a node usable as a --set value: a scalar, or a flow list of scalars. */
+static int node_value_text(const pc_node *n, char *out, size_t cap)
+{
+  if (pc_node_kind(n) == PC_NODE_SCALAR) {
+    const char *t = pc_node_scalar(n);
+    if (!plain_scalar(t)) return -1;
+    snprintf(out, cap, "%s", t);
+    return 0;
+  }
+  if (pc_node_kind(n) != PC_NODE_SEQ) return -1;
+  size_t len = 0;
+  out[len++] = '[';
+  for (int i = 0; i < pc_node_len(n); i++) {
+    const char *t = pc_node_scalar(pc_node_item(n, i));
+    if (!plain_scalar(t)) return -1;
+    int w = snprintf(out + len, cap - len, "%s%s", i ? ", " : "", t);
+    if (w < 0 || (size_t)w >= cap - len) return -1;
+    len += (size_t)w;
+  }
+  if (len + 2 > cap) return -1;
+  out[len++] = ']';
+  out[len] = '\0';
+  return 0;
+}
+
+static int seeds_ok(pc_cfg *cfg, const pc_node *at, const char *key, const pc_list *l)
+{
+  for (int i = 0; i < l->n; i++)
+    if (l->v[i] != floor(l->v[i])) {
+      pc_cfg_error(cfg, at, key, "item %d of %d: %g is not an integer (allowed: integer seeds)", i + 1, l->n, l->v[i]);
+      return 0;
+    }
+  for (int i = 0; i < l->n; i++)
+    for (int j = 0; j < i; j++)
+      if (l->v[i] == l->v[j]) {
+        pc_cfg_error(cfg, at, key, "seed %.0f is listed twice (allowed: distinct seeds)", l->v[i]);
+        return 0;
+      }
+  return 1;
+}
+
+static void seeds_text(const pc_list *l, char *out, size_t cap)
+{
+  size_t len = 0;
+  out[0] = '\0';
+  for (int i = 0; i < l->n && len + 24 < cap; i++) len += (size_t)snprintf(out + len, cap - len, "%s%.0f", i ? "," : "", l->v[i]);
+}
+
+static void resolve_proppants(pc_cfg *cfg, sur_fid_config *c)
+{
+  const pc_node *list = pc_cfg_get(cfg, NULL, "proppants");
+  if (!list || pc_node_kind(list) != PC_NODE_SEQ || pc_node_len(list) == 0) {
+    pc_cfg_error(cfg, list, "proppants", "expected a non-empty list of maps of scene keys, e.g. "
+                                         "[{particles.diameter: 0.6 mm, breakage.sigma0: 40 MPa}]");
+    return;
+  }
+  pc_node_mark_used(cfg, list);
+  if (pc_node_len(list) > SUR_FID_MAX_PROP) {
+    pc_cfg_error(cfg, list, "proppants", "%d proppants (allowed: at most %d)", pc_node_len(list), SUR_FID_MAX_PROP);
+    return;
+  }
+  for (int i = 0; i < pc_node_len(list); i++) {
+    const pc_node *m = pc_node_item(list, i);
+    char key[64];
+    snprintf(key, sizeof key, "proppants[%d]", i);
+    if (pc_node_kind(m) != PC_NODE_MAP || pc_node_len(m) == 0 || pc_node_len(m) > SUR_FID_MAX_KEYS) {
+      pc_cfg_error(cfg, m, key, "expected a map of 1 to %d scene keys to values", SUR_FID_MAX_KEYS);
+      return;
+    }
+    if (i == 0) {
+      c->nkeys = pc_node_len(m);
+      for (int k = 0; k < c->nkeys; k++) snprintf(c->keys[k], PC_STR_MAX, "%s", pc_node_key(m, k));
+    } else {
+      int same = pc_node_len(m) == c->nkeys;
+      for (int k = 0; same && k < c->nkeys; k++) same = strcmp(pc_node_key(m, k), c->keys[k]) == 0;
+      if (!same) {
+        pc_cfg_error(cfg, m, key, "sets other keys than proppants[0] (allowed: the same keys in the same order)");
+        return;
+      }
+    }
+    for (int k = 0; k < c->nkeys; k++) {
+      if (strcmp(c->keys[k], "seed") == 0) {
+        pc_cfg_error(cfg, m, key, "sets 'seed' (allowed: scene keys other than seed; seeds are `seeds:`)");
+        return;
+      }
+      if (node_value_text(pc_node_item(m, k), c->values[i][k], PC_STR_MAX) != 0) {
+        pc_cfg_error(cfg, pc_node_item(m, k), key, "'%s': expected a plain value such as 0.6 mm", c->keys[k]);
+        return;
+      }
+    }
+  }
+  c->nprop = pc_node_len(list);
+}
+
+static void resolve_fidelity(pc_cfg *cfg, const pc_node *item, int i, sur_fid_config *c)
+{
+  char label[64];
+  snprintf(label, sizeof label, "fidelities[%d]", i);
+  fid_item it;
+  memset(&it, 0, sizeof it);
+  /* keys the flat schema cannot describe (a map, optional texts) are read here */
+  const pc_node *setn = NULL;
+  if (pc_node_kind(item) == PC_NODE_MAP) {
+    setn = pc_cfg_get(cfg, item, "set");
+    if (setn) pc_node_mark_used(cfg, setn);
+    static const char *const texts[3] = {"what", "grid", "surrogate"};
+    char *dst[3] = {it.what, it.grid, it.surrogate};
+    for (int k = 0; k < 3; k++) {
+      const pc_node *n = pc_cfg_get(cfg, item, texts[k]);
+      if (!n) continue;
+      pc_node_mark_used(cfg, n);
+      const char *t = pc_node_scalar(n);
+      if (!t || !t[0]) pc_cfg_error(cfg, n, label, "%s: expected a text", texts[k]);
+      else snprintf(dst[k], PC_STR_MAX, "%s", t);
+    }
+  }
+  if (pc_cfg_resolve_node(cfg, &item_schema, item, label, &it) != PC_OK) return;
+  if (c->nfid >= SUR_FID_MAX) {
+    pc_cfg_error(cfg, item, label, "too many fidelities (allowed: at most %d besides the reference)", SUR_FID_MAX - 1);
+    return;
+  }
+  sur_fid_spec *f = &c->fid[c->nfid];
+  memset(f, 0, sizeof *f);
+  if (strlen(it.name) >= SUR_FID_NAME_MAX || !plain_scalar(it.name) || strchr(it.name, ' ')) {
+    pc_cfg_error(cfg, item, label, "name '%s' (allowed: up to %d characters, no spaces or punctuation of YAML)",
+                 it.name, SUR_FID_NAME_MAX - 1);
+    return;
+  }
+  for (int j = 0; j < c->nfid; j++)
+    if (strcmp(c->fid[j].name, it.name) == 0) {
+      pc_cfg_error(cfg, item, label, "name '%s' is used twice%s (allowed: distinct names)", it.name,
+                   j == 0 ? " (the reference row is 'reference')" : "");
+      return;
+    }
+  snprintf(f->name, sizeof f->name, "%s", it.name);
+  snprintf(f->what, sizeof f->what, "%s", it.what);
+  f->model = it.model;
+  if (f->model != SUR_FID_DEM) {
+    const char *bad = setn ? "set" : it.seeds.n ? "seeds" : NULL;
+    if (bad) pc_cfg_error(cfg, item, label, "'%s' is only for model dem", bad);
+  }
+  if (f->model == SUR_FID_DEM) {
+    if (setn && pc_node_kind(setn) != PC_NODE_MAP) {
+      pc_cfg_error(cfg, setn, label, "set: expected a map of scene keys to values");
+      return;
+    }
+    int n = setn ? pc_node_len(setn) : 0;
+    if (n > SUR_FID_MAX_SET) {
+      pc_cfg_error(cfg, setn, label, "set: %d overrides (allowed: at most %d)", n, SUR_FID_MAX_SET);
+      return;
+    }
+    for (int k = 0; k < n; k++) {
+      const char *key = pc_node_key(setn, k);
+      char val[PC_STR_MAX];
+      if (strcmp(key, "seed") == 0) {
+        pc_cfg_error(cfg, pc_node_item(setn, k), label, "set: 'seed' (allowed: scene keys; give seeds with `seeds:`)");
+        return;
+      }
+      for (int q = 0; q < c->nkeys; q++)
+        if (strcmp(key, c->keys[q]) == 0) {
+          pc_cfg_error(cfg, pc_node_item(setn, k), label,
+                       "set: '%s' is also set by every proppant, whose value would win (allowed: other keys)", key);
+          return;
+        }
+      if (node_value_text(pc_node_item(setn, k), val, sizeof val) != 0) {
+        pc_cfg_error(cfg, pc_node_item(setn, k), label, "set: '%s': expected a plain value or a flow list", key);
+        return;
+      }
+      snprintf(f->set[k], PC_STR_MAX, "%.120s=%.120s", key, val);
+    }
+    f->nset = n;
+    f->seeds = it.seeds.n ? it.seeds : c->seeds;
+    if (!seeds_ok(cfg, item, label, &f->seeds)) return;
+    if (!f->what[0]) {
+      size_t len = 0;
+      for (int k = 0; k < n && len + 4 < sizeof f->what; k++)
+        len += (size_t)snprintf(f->what + len, sizeof f->what - len, "%s%s", k ? ", " : "", f->set[k]);
+      if (it.seeds.n && len + 8 < sizeof f->what) {
+        char st[128];
+        seeds_text(&f->seeds, st, sizeof st);
+        snprintf(f->what + len, sizeof f->what - len, "%sseeds %s", len ? ", " : "", st);
+      }
+      if (!f->what[0]) snprintf(f->what, sizeof f->what, "the reference scene");
+    }
+  } else if (f->model == SUR_FID_SURROGATE) {
+    if (!!it.grid[0] == !!it.surrogate[0]) {
+      pc_cfg_error(cfg, item, label, "model surrogate needs exactly one of 'grid' (run and fitted here) or "
+                                     "'surrogate' (a fitted model store)");
+      return;
+    }
+    if (it.grid[0]) rel_path(cfg, it.grid, f->grid, sizeof f->grid);
+    else rel_path(cfg, it.surrogate, f->surrogate, sizeof f->surrogate);
+    snprintf(f->form, sizeof f->form, "%.31s", it.form);
+    snprintf(f->interp, sizeof f->interp, "%.31s", it.interp);
+    if (!f->what[0])
+      snprintf(f->what, sizeof f->what, "surrogate %s %.200s", it.grid[0] ? "fitted to grid" : "from", it.grid[0] ? it.grid : it.surrogate);
+  } else {
+    f->hertz_c = pc_cfg_get(cfg, item, "hertz_c") ? it.hertz_c : NAN;
+    f->beta = pc_cfg_get(cfg, item, "beta") ? it.beta : NAN;
+    f->e_lim = pc_cfg_get(cfg, item, "e_lim") ? it.e_lim : NAN;
+    f->crushing = it.crushing;
+    if (!f->what[0])
+      snprintf(f->what, sizeof f->what, "no DEM: Kozeny-Carman, %s compression law",
+               f->crushing ? "Hertz + Weibull crushing" : "unbreakable Hertzian");
+  }
+  c->nfid++;
+}
+
+pc_status sur_fid_config_resolve(pc_cfg *cfg, sur_fid_config *c)
+{
+  memset(c, 0, sizeof *c);
+  fid_top t;
+  memset(&t, 0, sizeof t);
+  pc_cfg_resolve(cfg, &top_schema, "", &t);
+  if (t.base[0]) rel_path(cfg, t.base, c->base, sizeof c->base);
+  c->seeds = t.seeds;
+  c->stresses = t.stresses;
+  c->jobs = t.jobs;
+  if (t.seeds.n == 0 && pc_cfg_get(cfg, NULL, "seeds"))
+    pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "seeds"), "seeds", "empty (allowed: one or more integer seeds)");
+  else seeds_ok(cfg, pc_cfg_get(cfg, NULL, "seeds"), "seeds", &c->seeds);
+  if (t.stresses.n == 0 && pc_cfg_get(cfg, NULL, "stresses"))
+    pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "stresses"), "stresses", "empty (allowed: one or more stresses)");
+  resolve_proppants(cfg, c);
+  /* row 0: the reference */
+  sur_fid_spec *r = &c->fid[0];
+  snprintf(r->name, sizeof r->name, "reference");
+  char st[128];
+  seeds_text(&c->seeds, st, sizeof st);
+  snprintf(r->what, sizeof r->what, "full DEM (base scene), mean over seeds %s", st);
+  r->model = SUR_FID_DEM;
+  r->seeds = c->seeds;
+  c->nfid = 1;
+  const pc_node *list = pc_cfg_get(cfg, NULL, "fidelities");
+  if (list && pc_node_kind(list) != PC_NODE_SEQ) {
+    pc_cfg_error(cfg, list, "fidelities", "expected a list of fidelity maps");
+  } else if (list) {
+    for (int i = 0; i < pc_node_len(list); i++) resolve_fidelity(cfg, pc_node_item(list, i), i, c);
+  }
+  pc_cfg_check_unknown(cfg);
+  return pc_cfg_ndiag(cfg) ? PC_ERR_CONFIG : PC_OK;
+}
+
+/* ---- grids ------------------------------------------------------------------ */
+
+static int append(char **buf, size_t *len, size_t *cap, const char *s)
+{
+  size_t n = strlen(s);
+  if (*len + n + 1 > *cap) {
+    size_t nc = (*cap ? *cap * 2 : 1024) + n;
+    char *nb = realloc(*buf, nc);
+    if (!nb) return -1;
+    *buf = nb;
+    *cap = nc;
+  }
+  memcpy(*buf + *len, s, n + 1);
+  *len += n;
+  return 0;
+}
+
+/* Copy the diagnostics of sub into cfg under the fidelity's name. */
+static void copy_diags(pc_cfg *cfg, const pc_cfg *sub, const char *name)
+{
+  for (int d = 0; d < pc_cfg_ndiag(sub); d++) pc_cfg_error(cfg, NULL, NULL, "fidelity '%s': %s", name, pc_cfg_diag(sub, d));
+}
+
+pc_status sur_fid_grid_create(pc_ctx *ctx, pc_cfg *cfg, const sur_fid_config *c, int f, dem_grid **out)
+{
+  *out = NULL;
+  const sur_fid_spec *fs = &c->fid[f];
+  char base[PATH_MAX];
+  if (!realpath(c->base, base)) {
+    pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "base"), "base", "cannot read '%s' (allowed: a readable dem config)",
+                 c->base);
+    return PC_ERR_CONFIG;
+  }
+  if (!plain_scalar(base) || strchr(base, ':')) {
+    pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "base"), "base", "the path '%s' has YAML punctuation (allowed: plain paths)",
+                 base);
+    return PC_ERR_CONFIG;
+  }
+  char *text = NULL, line[PATH_MAX + 4 * PC_STR_MAX];
+  size_t len = 0, cap = 0;
+  int bad = 0;
+  snprintf(line, sizeof line, "kind: grid\nbase: %s\naxes:\n  proppant:\n", base);
+  bad |= append(&text, &len, &cap, line);
+  for (int p = 0; p < c->nprop; p++) {
+    bad |= append(&text, &len, &cap, "    - {");
+    for (int k = 0; k < c->nkeys; k++) {
+      snprintf(line, sizeof line, "%s%s: %s", k ? ", " : "", c->keys[k], c->values[p][k]);
+      bad |= append(&text, &len, &cap, line);
+    }
+    bad |= append(&text, &len, &cap, "}\n");
+  }
+  bad |= append(&text, &len, &cap, "  seed: [");
+  for (int s = 0; s < fs->seeds.n; s++) {
+    snprintf(line, sizeof line, "%s%.0f", s ? ", " : "", fs->seeds.v[s]);
+    bad |= append(&text, &len, &cap, line);
+  }
+  bad |= append(&text, &len, &cap, "]\n");
+  if (bad) {
+    free(text);
+    return pc_raise(ctx, PC_ERR_NOMEM, "out of memory building the grid of fidelity '%s'", fs->name);
+  }
+  char name[2 * PC_STR_MAX];
+  snprintf(name, sizeof name, "%s (fidelity '%s', generated grid)", pc_cfg_filename(cfg), fs->name);
+  pc_cfg *gc = NULL;
+  pc_status s = pc_cfg_load_string(ctx, pc_cfg_units(cfg), name, text, &gc);
+  free(text);
+  if (s == PC_OK) {
+    const char *set[SUR_FID_MAX_SET];
+    for (int k = 0; k < fs->nset; k++) set[k] = fs->set[k];
+    s = dem_grid_create(ctx, gc, &dem_grid_model_dem, set, fs->nset, out);
+  }
+  if (s == PC_ERR_CONFIG) copy_diags(cfg, gc, fs->name);
+  pc_cfg_destroy(&gc);
+  if (s != PC_OK) dem_grid_destroy(out);
+  return s;
+}
+
+pc_status sur_fid_surrogate_grid_create(pc_ctx *ctx, pc_cfg *cfg, const sur_fid_spec *spec, dem_grid **out)
+{
+  *out = NULL;
+  pc_cfg *gc = NULL;
+  pc_status s = pc_cfg_load(ctx, pc_cfg_units(cfg), spec->grid, &gc);
+  if (s == PC_ERR_IO || !gc) {
+    pc_cfg_error(cfg, NULL, NULL, "fidelity '%s': grid: cannot read '%s' (allowed: a readable grid config)", spec->name,
+                 spec->grid);
+    pc_cfg_destroy(&gc);
+    return PC_ERR_CONFIG;
+  }
+  if (s == PC_OK) {
+    const char *kind = pc_cfg_kind(gc);
+    if (!kind || strcmp(kind, "grid") != 0) {
+      pc_cfg_error(cfg, NULL, NULL, "fidelity '%s': grid: '%s' is of kind '%s' (allowed: kind grid)", spec->name,
+                   spec->grid, kind ? kind : "(none)");
+      pc_cfg_destroy(&gc);
+      return PC_ERR_CONFIG;
+    }
+    s = dem_grid_create(ctx, gc, &dem_grid_model_dem, NULL, 0, out);
+  }
+  if (s == PC_ERR_CONFIG) copy_diags(cfg, gc, spec->name);
+  pc_cfg_destroy(&gc);
+  if (s != PC_OK) dem_grid_destroy(out);
+  return s;
+}
+
+pc_status sur_fid_cfg_check(pc_cfg *cfg)
+{
+  pc_ctx *ctx = pc_cfg_ctx(cfg);
+  sur_fid_config *c = pc_calloc(ctx, 1, sizeof *c);
+  if (!c) return PC_ERR_NOMEM;
+  pc_status s = sur_fid_config_resolve(cfg, c);
+  if (s == PC_OK) {
+    for (int f = 0; f < c->nfid; f++) {
+      dem_grid *g = NULL;
+      if (c->fid[f].model == SUR_FID_DEM) sur_fid_grid_create(ctx, cfg, c, f, &g);
+      else if (c->fid[f].model == SUR_FID_SURROGATE && c->fid[f].grid[0])
+        sur_fid_surrogate_grid_create(ctx, cfg, &c->fid[f], &g);
+      dem_grid_destroy(&g);
+      if (f == 0 && pc_cfg_ndiag(cfg)) break; /* a bad base scene: every grid says the same */
+    }
+  }
+  pc_free(ctx, c, sizeof *c);
+  return pc_cfg_ndiag(cfg) ? PC_ERR_CONFIG : s;
+}
+
+/* ---- curves ------------------------------------------------------------------ */
+
+double sur_fid_sample(size_t n, const double *stress, const double *y, double s)
+{
+  if (n == 0 || !isfinite(s)) return NAN;
+  if (stress[0] >= s) return y[0];
+  for (size_t i = 1; i < n; i++)
+    if (stress[i] >= s) {
+      double a = stress[i - 1], b = stress[i];
+      double t = b > a ? (s - a) / (b - a) : 1.0;
+      return y[i - 1] + t * (y[i] - y[i - 1]);
+    }
+  return NAN;
+}
+
+static int col_index(char **names, int n, const char *want)
+{
+  for (int i = 0; i < n; i++)
+    if (strcmp(names[i], want) == 0) return i;
+  return -1;
+}
+
+/* Records of a complete point: stress Pa and up to 3 more columns (NULL: not wanted). */
+static pc_status read_records(pc_store *st, const char *group, size_t *nrec, double **stress, const char *const *cols,
+                              int ncols_want, double **out)
+{
+  pc_ctx *ctx = pc_store_ctx(st);
+  char *stat = NULL;
+  if (pc_store_get_attr_str(st, group, "status", &stat) != PC_OK)
+    return pc_raise(ctx, PC_ERR_NOT_FOUND, "no DEM point at %s", group);
+  int ok = strcmp(stat, "complete") == 0;
+  pc_free(ctx, stat, strlen(stat) + 1);
+  if (!ok) return pc_raise(ctx, PC_ERR_NOT_FOUND, "the DEM point at %s failed", group);
+  char path[512];
+  snprintf(path, sizeof path, "%s/records", group);
+  size_t nr = 0;
+  int nc = 0;
+  double *d = NULL;
+  char **names = NULL;
+  PC_TRY(pc_store_read_table(st, path, &nr, &nc, &d, &names, NULL));
+  int is = col_index(names, nc, "stress_platen_MPa"), ic[4];
+  int bad = is < 0 || nr == 0;
+  for (int k = 0; k < ncols_want; k++) bad |= (ic[k] = col_index(names, nc, cols[k])) < 0;
+  pc_store_free_names(st, names, nc);
+  pc_status s = PC_OK;
+  if (bad) s = pc_raise(ctx, PC_ERR_FORMAT, "%s: no records or a missing column", path);
+  *stress = s == PC_OK ? pc_calloc(ctx, nr, sizeof(double)) : NULL;
+  for (int k = 0; s == PC_OK && k < ncols_want; k++)
+    if (!(out[k] = pc_calloc(ctx, nr, sizeof(double)))) s = PC_ERR_NOMEM;
+  if (s == PC_OK && !*stress) s = PC_ERR_NOMEM;
+  for (size_t r = 0; s == PC_OK && r < nr; r++) {
+    (*stress)[r] = d[r * (size_t)nc + (size_t)is] * 1e6;
+    for (int k = 0; k < ncols_want; k++) out[k][r] = d[r * (size_t)nc + (size_t)ic[k]];
+  }
+  pc_free(ctx, d, nr * (size_t)nc * sizeof(double));
+  if (s != PC_OK) {
+    pc_free(ctx, *stress, nr * sizeof(double));
+    *stress = NULL;
+    for (int k = 0; k < ncols_want; k++) {
+      pc_free(ctx, out[k], nr * sizeof(double));
+      out[k] = NULL;
+    }
+    return s;
+  }
+  *nrec = nr;
+  return PC_OK;
+}
+
+pc_status sur_fid_read_point(pc_store *st, const char *group, int ns, const double *stresses, double *k_ratio,
+                             double *strain, double *wall_s)
+{
+  pc_ctx *ctx = pc_store_ctx(st);
+  static const char *const cols[2] = {"k_over_k0", "strain"};
+  double *stress = NULL, *y[2] = {NULL, NULL};
+  size_t n = 0;
+  PC_TRY(read_records(st, group, &n, &stress, cols, 2, y));
+  for (int i = 0; i < ns; i++) {
+    k_ratio[i] = sur_fid_sample(n, stress, y[0], stresses[i]);
+    strain[i] = sur_fid_sample(n, stress, y[1], stresses[i]);
+  }
+  if (pc_store_get_attr_double(st, group, "wall_time_s", wall_s) != PC_OK) *wall_s = NAN;
+  pc_free(ctx, stress, n * sizeof(double));
+  pc_free(ctx, y[0], n * sizeof(double));
+  pc_free(ctx, y[1], n * sizeof(double));
+  return PC_OK;
+}
+
+pc_status sur_fid_dataset_from_grid(const dem_grid *g, pc_store *st, sur_dataset *ds, int *nfound)
+{
+  pc_ctx *ctx = pc_store_ctx(st);
+  static const char *const cols[3] = {"void_ratio", "strain", "k_over_k0"};
+  *nfound = 0;
+  for (int i = 0; i < dem_grid_npoints(g); i++) {
+    const dem_grid_point *pt = dem_grid_point_at(g, i);
+    char group[64];
+    snprintf(group, sizeof group, "/points/%s", pt->name);
+    double *stress = NULL, *y[3] = {NULL, NULL, NULL};
+    size_t n = 0;
+    pc_status s = read_records(st, group, &n, &stress, cols, 3, y);
+    if (s == PC_ERR_NOT_FOUND) {
+      pc_ctx_clear(ctx);
+      continue; /* failed point: not a curve */
+    }
+    PC_TRY(s);
+    const dem_params *p = pt->params;
+    sur_curve_info in = {.diameter = p->particle_diameter,
+                         .sigma0 = p->breakage.sigma0,
+                         .weibull_m = p->breakage.weibull_m,
+                         .seed = p->seed,
+                         .e0 = y[0][0],
+                         .holdout = 0};
+    s = sur_dataset_add(ds, &in, n, stress, y[0], y[1], y[2]);
+    pc_free(ctx, stress, n * sizeof(double));
+    for (int k = 0; k < 3; k++) pc_free(ctx, y[k], n * sizeof(double));
+    PC_TRY(s);
+    (*nfound)++;
+  }
+  return PC_OK;
+}
+
+/* ---- errors ------------------------------------------------------------------ */
+
+void sur_fid_error(size_t n, const double *ref, const double *est, double *rmse, double *max)
+{
+  double ss = 0, mx = 0;
+  for (size_t i = 0; i < n; i++) {
+    double d = est[i] - ref[i];
+    if (!isfinite(d)) {
+      *rmse = *max = NAN;
+      return;
+    }
+    ss += d * d;
+    mx = fmax(mx, fabs(d));
+  }
+  *rmse = n ? sqrt(ss / (double)n) : NAN;
+  *max = n ? mx : NAN;
+}
