@@ -140,6 +140,19 @@ static int run_fit(pc_cli_env *env, void *vopts)
     fprintf(stderr, "propcond: error: %s\n", env->ctx->msg);
     return PC_EXIT_USAGE;
   }
+  {
+    /* a store of another kind (a single DEM run, a surrogate) is bad input */
+    const char *grp = o->group ? o->group : "/points";
+    if (!pc_store_exists(in, grp)) {
+      char *kind = NULL;
+      if (pc_store_get_attr_str(in, "/", "pc_kind", &kind) != PC_OK) kind = NULL;
+      fprintf(stderr, "propcond: error: %s is a '%s' store without %s: fit needs the store of a propcond grid\n", src,
+              kind ? kind : "?", grp);
+      if (kind) pc_free(env->ctx, kind, strlen(kind) + 1);
+      pc_store_close(&in);
+      return PC_EXIT_USAGE;
+    }
+  }
   sur_dataset *ds = NULL;
   sur_model *m = NULL;
   int rc = PC_EXIT_OK;

@@ -35,7 +35,20 @@ int pc_cpl_open_response(pc_cli_env *env, const char *surr_path, cpl_study *s, s
     return PC_EXIT_OK;
   }
   pc_store *st = NULL;
-  if (pc_store_open(env->ctx, surr_path, PC_STORE_READ, &st) != PC_OK) return pc_cli_fail(env, "opening the surrogate");
+  /* A file that is not a fitted surrogate is bad input (exit 2), not a failed run. */
+  if (pc_store_open(env->ctx, surr_path, PC_STORE_READ, &st) != PC_OK) {
+    pc_cli_fail(env, "opening the surrogate");
+    return PC_EXIT_USAGE;
+  }
+  if (!pc_store_exists(st, "/surrogate")) {
+    char *kind = NULL;
+    if (pc_store_get_attr_str(st, "/", "pc_kind", &kind) != PC_OK) kind = NULL;
+    fprintf(stderr, "propcond: error: %s is a '%s' store without /surrogate: give --surrogate the output of propcond fit\n",
+            surr_path, kind ? kind : "?");
+    if (kind) pc_free(env->ctx, kind, strlen(kind) + 1);
+    pc_store_close(&st);
+    return PC_EXIT_USAGE;
+  }
   pc_status r = sur_load(env->ctx, st, "/surrogate", sm);
   char *src = NULL;
   if (r == PC_OK && pc_store_get_attr_str(st, "/surrogate", "source", &src) != PC_OK) {
@@ -43,7 +56,10 @@ int pc_cpl_open_response(pc_cli_env *env, const char *surr_path, cpl_study *s, s
     pc_ctx_clear(env->ctx);
   }
   pc_store_close(&st);
-  if (r != PC_OK) return pc_cli_fail(env, "loading the surrogate (group /surrogate)");
+  if (r != PC_OK) {
+    pc_cli_fail(env, "loading the surrogate (group /surrogate)");
+    return PC_EXIT_USAGE;
+  }
   double lo[3], hi[3], smax;
   sur_model_domain(*sm, lo, hi, &smax);
   snprintf(name, name_size,
