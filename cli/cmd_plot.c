@@ -82,11 +82,11 @@ static int run_plot(pc_cli_env *env, void *vopts)
     }
     kind[i] = kind_of(st[i]);
     pc_ctx_clear(env->ctx);
-    if (kind[i] == K_UNKNOWN || kind[i] == K_FIDELITY) {
+    if (kind[i] == K_UNKNOWN) {
       char k[64];
       plot_attr_s(st[i], "/", "pc_kind", k, sizeof k);
       fprintf(stderr, "propcond plot: error: %s: nothing to draw for a store of kind '%s' (this build draws dem, grid, "
-                      "surrogate, rank, table and single_particle stores)\n",
+                      "surrogate, rank, table, fidelity and single_particle stores)\n",
               o->common.pos[i], k[0] ? k : "(not set)");
       rc = PC_EXIT_USAGE;
       break;
@@ -157,6 +157,7 @@ static int run_plot(pc_cli_env *env, void *vopts)
       case K_RANK: r = plot_rank(&pe, st[i], file); break;
       case K_TABLE: r = plot_table(&pe, st[i], file); break;
       case K_SINGLE: r = plot_single(&pe, st[i], file); break;
+      case K_FIDELITY: r = plot_fidelity(&pe, st[i], file); break;
       default: break;
       }
       problems += r < 0;
@@ -212,6 +213,7 @@ const pc_cli_command pc_cmd_plot = {
         "  rank:    conductivity-log time per candidate; size x strength map of the metric.\n"
         "  table:   conductivity-closure stress per candidate, one figure per time.\n"
         "  single_particle: survival probability of the strengths with the Weibull fit.\n"
+        "  fidelity: error of each fidelity against its run time per curve.\n"
         "gnuplot (Debian: gnuplot-nox) runs as a child process, at most 60 s a figure\n"
         "(PROPCOND_PLOT_TIMEOUT=<s>; PROPCOND_GNUPLOT=<path> picks the executable).\n"
         "A file that is not a propcond store: exit 2; gnuplot missing or failing: exit 1.",

@@ -603,3 +603,81 @@ int plot_work_precision(plot_env *env, const char *md_file)
   free(sec);
   return env->drawn - before;
 }
+
+/* ---- fidelity (propcond fidelity): error against run time ---- */
+
+int plot_fidelity(plot_env *env, pc_store *st, const char *file)
+{
+  plot_tab t;
+  if (plot_tab_read(st, "/fidelity/table", &t) != PC_OK) {
+    fprintf(stderr, "propcond plot: error: %s: no /fidelity/table: %s\n", file, env->ctx->msg);
+    return -1;
+  }
+  int cw = plot_tab_col(&t, "wall_s"), ck = plot_tab_col(&t, "k_rmse"), cm = plot_tab_col(&t, "k_max"),
+      cs = plot_tab_col(&t, "setup_s"), cr = plot_tab_col(&t, "is_reference"), cst = plot_tab_col(&t, "strain_rmse");
+  char *names = NULL;
+  if (cw < 0 || ck < 0 || pc_store_read_text(st, "/fidelity/names", &names) != PC_OK) {
+    fprintf(stderr, "propcond plot: error: %s: /fidelity/table lacks wall_s/k_rmse, or no /fidelity/names\n", file);
+    plot_tab_free(st, &t);
+    pc_ctx_clear(env->ctx);
+    return -1;
+  }
+  int before = env->drawn;
+  plot_fig f;
+  if (plot_fig_begin(env, &f, "fidelity", "error of each fidelity against its run time", file) == 0) {
+    int b = plot_block_begin(&f, "wall s per curve, K/K0 rmse, K/K0 max, strain rmse, setup s, \"name\"");
+    int br = -1;
+    double wmin = INFINITY, wmax = 0;
+    const char *nm = names;
+    for (size_t i = 0; i < t.n; i++) {
+      size_t len = strcspn(nm, "\n");
+      double w = plot_tab_at(&t, i, cw);
+      if (w > 0 && w < wmin) wmin = w;
+      if (w > wmax) wmax = w;
+      if (!(cr >= 0 && plot_tab_at(&t, i, cr) == 1) && w > 0) {
+        fprintf(f.dat, "%.9g %.9g ", w, plot_tab_at(&t, i, ck));
+        plot_num(f.dat, cm >= 0 ? plot_tab_at(&t, i, cm) : NAN);
+        fputc(' ', f.dat);
+        plot_num(f.dat, cst >= 0 ? plot_tab_at(&t, i, cst) : NAN);
+        fputc(' ', f.dat);
+        plot_num(f.dat, cs >= 0 ? plot_tab_at(&t, i, cs) : NAN);
+        fprintf(f.dat, " \"%.*s\"\n", (int)len, nm);
+      }
+      nm += len + (nm[len] == '\n');
+    }
+    plot_block_end(&f);
+    nm = names;
+    for (size_t i = 0; i < t.n; i++) {
+      size_t len = strcspn(nm, "\n");
+      if (cr >= 0 && plot_tab_at(&t, i, cr) == 1) {
+        br = plot_block_begin(&f, "the reference: wall s per curve, \"name\"");
+        fprintf(f.dat, "%.9g 0 \"%.*s\"\n", plot_tab_at(&t, i, cw), (int)len, nm);
+        plot_block_end(&f);
+      }
+      nm += len + (nm[len] == '\n');
+    }
+    fprintf(f.gp, "set title 'Fidelity: error against the reference DEM against run time per curve'\n"
+                  "set xlabel 'wall time per curve, s (log scale)'\nset ylabel 'error of K/K_0 (absolute)'\n"
+                  "set logscale x\nset format x '10^{%%L}'\nset yrange [0:*]\nset offsets graph 0.05, graph 0.25, graph 0.12, 0\n"
+                  "set key top right\n");
+    if (wmax > 0) fprintf(f.gp, "set xrange [%.6g:%.6g]\n", wmin / 10, wmax * 10);
+    plot_item(&f, "dat index %d using 1:2:2:3 with yerrorbars pt 7 ps 1.5 lw 1.5 lc rgb '%s' title 'K/K_0 RMSE (bar up to the max)'",
+              b, plot_colour(0));
+    plot_item(&f, "dat index %d using 1:4 with points pt 9 ps 1.4 lc rgb '%s' title 'strain RMSE'", b, plot_colour(1));
+    /* labels alternately above and below their points: fidelities of similar cost sit close */
+    for (int odd = 0; odd < 2; odd++)
+      plot_item(&f,
+                "dat index %d using 1:(int($0) %% 2 == %d ? $2 : NaN):(($5 > 0) ? sprintf('%%s (+ %%.3g s set-up)', "
+                "stringcolumn(6), $5) : stringcolumn(6)) with labels left offset 0.8,%s font ',10' noenhanced notitle",
+                b, odd, odd ? "-0.9" : "0.9");
+    if (br >= 0) {
+      plot_item(&f, "dat index %d using 1:2 with points pt 5 ps 1.5 lc rgb 'black' title 'reference'", br);
+      plot_item(&f, "dat index %d using 1:2:3 with labels right offset -1,0.8 font ',10' noenhanced notitle", br);
+    }
+    fprintf(f.gp, "# set-up: a one-off cost (the surrogate's grid runs and fit) not in the per-curve time\n");
+    plot_fig_end(env, &f);
+  }
+  pc_free(env->ctx, names, strlen(names) + 1);
+  plot_tab_free(st, &t);
+  return env->drawn - before;
+}

@@ -97,5 +97,6 @@ int plot_surrogate(plot_env *env, pc_store *st, const char *file, pc_store *grid
 int plot_rank(plot_env *env, pc_store *st, const char *file);
 int plot_table(plot_env *env, pc_store *st, const char *file);
 int plot_single(plot_env *env, pc_store *st, const char *file);
+int plot_fidelity(plot_env *env, pc_store *st, const char *file);
 int plot_work_precision(plot_env *env, const char *md_file);
 #endif
