@@ -75,6 +75,20 @@ if "$P" --version | grep -q "MPI yes" && command -v mpirun >/dev/null; then
   rc=$?
   if [ $rc -eq 0 ] && same_curves "$T/j1.h5" "$T/mpi.h5" && grep -q "MPI worker" "$T/mpi.err"; then ok; else
     bad "mpi: rc $rc"; tail -5 "$T/mpi.err"; fi
+  # SIGINT to mpirun reaches the ranks: rank 0 stops handing out points, exit 1, the store stays valid
+  ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
+    mpirun -n 2 --allow-run-as-root --oversubscribe "$P" grid "$G" -o "$T/mpint.h5" >/dev/null 2>"$T/mpint.err" &
+  pid=$!
+  for _ in $(seq 1 1200); do
+    h5dump -A -g /points "$T/mpint.h5" 2>/dev/null | grep -q 'ATTRIBUTE "complete"' && break
+    kill -0 $pid 2>/dev/null || break
+    sleep 0.05
+  done
+  kill -INT $pid 2>/dev/null
+  wait $pid
+  rc=$?
+  if [ $rc -ne 0 ] && grep -q "interrupted; rerun to resume" "$T/mpint.err" && h5dump -H "$T/mpint.h5" >/dev/null 2>&1; then
+    ok; else bad "mpi-sigint: rc $rc"; tail -3 "$T/mpint.err"; fi
 else
   echo "skip mpi: propcond built without MPI"
 fi
