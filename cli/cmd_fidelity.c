@@ -415,14 +415,16 @@ static int run_fidelity(pc_cli_env *env, void *vopts)
   }
   /* every DEM fidelity's points are built and validated before anything runs */
   if (sur_fid_config_resolve(cfg, c) == PC_OK) {
-    for (int f = 0; f < c->nfid && !pc_cfg_ndiag(cfg); f++)
-      if (c->fid[f].model == SUR_FID_DEM) sur_fid_grid_create(env->ctx, cfg, c, f, &grids[f]);
-    for (int f = 0; f < c->nfid && !pc_cfg_ndiag(cfg); f++)
-      if (c->fid[f].model == SUR_FID_SURROGATE && c->fid[f].grid[0]) {
+    for (int f = 0; f < c->nfid; f++) {
+      if (c->fid[f].model == SUR_FID_DEM) {
+        sur_fid_grid_create(env->ctx, cfg, c, f, &grids[f]);
+      } else if (c->fid[f].model == SUR_FID_SURROGATE && c->fid[f].grid[0]) {
         dem_grid *g = NULL;
         sur_fid_surrogate_grid_create(env->ctx, cfg, &c->fid[f], &g);
         dem_grid_destroy(&g);
       }
+      if (f == 0 && pc_cfg_ndiag(cfg)) break; /* a bad base scene: every grid would say the same */
+    }
   }
   if (pc_cfg_ndiag(cfg)) {
     pc_cfg_print_diags(cfg, stderr);
