@@ -113,7 +113,12 @@ fi
 # answer 0, 1 or 2 - never a signal, never a hang past the read timeout.
 # In a sanitizer build, let a SEGV inside (uninstrumented) HDF5 stay a signal,
 # which propcond's parent process reports; ASan still checks propcond's own code.
-export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}handle_segv=0:handle_sigbus=0"
+# HDF5 1.10.8 itself calls memcpy with overlapping ranges when it reads a
+# corrupt global heap (H5HG_read, via H5Aread of a variable-length string);
+# ASan's memcpy interceptor reports that inside the uninstrumented library.
+# replace_intrin=0 stops checking mem* intrinsics for this loop only: the
+# other ASan checks, and the whole rest of the suite, stay on.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}handle_segv=0:handle_sigbus=0:replace_intrin=0"
 crashes=0
 for i in $(seq 1 40); do
   off=$(((i * 104729 + i * i * 7919) % size))
