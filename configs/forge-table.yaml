@@ -1,7 +1,7 @@
 # Conductivity tables in the industry's form (API RP 19D / ISO 13503-5 style):
 # closure stress 2,000-14,000 psi rows x candidate columns, md ft, with a darcy
 # companion, after 50 h (the reference step) and after one year at FORGE
-# temperature. Same schema as configs/forge.yaml (kind: table).
+# temperature. Same schema as configs/forge-rank.yaml (kind: table).
 # Run: propcond table configs/forge-table.yaml -o table.h5 --markdown table.md
 kind: table
 site:

@@ -1,61 +1,9 @@
-# Utah FORGE proppant ranking (DESIGN.md section 5, docs/coupling.md).
-# Every candidate (proppant type x mesh) is integrated over the operating life
-# with CVODE and ranked by the conductivity it keeps. Values and their sources
-# are from /work/shared/docs/FORGE.md unless marked "assumed".
-# Run: propcond rank configs/forge.yaml -o rank.h5 [--surrogate surr.h5]
-kind: rank
-life: 20 yr
-site:
-  shmin: 42.5 MPa          # 39-46 MPa at 2,609 m TVD (GDR 1146; FORGE 2439 stress study), middle
-  pore_pressure: 24 MPa    # 22-26 MPa, near hydrostatic (FALCON/GEOS models), middle
-  temperature: 225 degC    # 219 degC (2021 survey) - 230 degC (bottom-hole)
-rock:                      # granodiorite (FALCON forge_native.i, GEOS inputs)
-  youngs_modulus: 58.5 GPa # 55-62 GPa
-  poisson_ratio: 0.28      # 0.26-0.30
-  biot: 0.47
-  thermal_expansion: 1.5e-6 1/K  # models 1-2e-6; lab granite 6-9e-6: rerun with --set rock.thermal_expansion="7.5e-6 1/K"
-fracture:
-  concentration: 1 lb/ft^2 # assumed field loading (API tests: 2 lb/ft^2)
-  viscosity: 0.14 mPa*s    # water at ~190 degC (IAPWS)
-  flow_length: 90 m        # producer 16B(78)-32 ~90 m from the injector
-  flow_height: 100 m       # assumed propped extent normal to the flow
-  rate: 26.5 L/s           # 420 gpm, Aug-Sep 2024 circulation
-  threshold: 100 md*ft     # assumed: below it one fracture's impedance exceeds ~0.4 MPa/(L/s)
-# Operations at a point of the fracture near the producer (where the
-# drawdown loads the pack most); the last phase is extended to the life.
-schedule:
-  - {name: stimulation, duration: 3 h, pressure: 47 MPa, temperature: 70 degC}    # above Shmin: open
-  - {name: shut-in, duration: 120 d, pressure: 24 MPa, temperature: 225 degC}     # 2024 stimulation -> circulation
-  - {name: circulation, duration: 30 d, pressure: 26 MPa, temperature: 188 degC}  # 30 d at 26.5 L/s, production 188 degC
-  - {name: shut-in, duration: 60 d, pressure: 24 MPa, temperature: 225 degC}
-  - {name: production, duration: 20 yr, pressure: 16.5 MPa, temperature: 190 degC} # 5-10 MPa drawdown, middle
-mechanisms:
-  poroelastic: {on: true, tau: 10 d}          # A = biot (1-2 nu)/(1-nu); tau assumed
-  thermal: {on: true, tau: 30 d, factor: 0.5} # geometry factor in [0, 1], middle; tau assumed
-  creep: {on: true, tau_r: 10 min, tau_c: 1 h, c: 0.03, recover: 1}  # C_alpha/C_c 0.01-0.03 (granular soils); recover < 1: hysteresis (slow at loose rtol)
-  corrosion:                                  # Charles' law, lifetime ~ stress^-n, Arrhenius
-    on: true
-    t_ref: 60 s          # a strength test lasts about a minute: lifetime at grain stress = strength
-    T_ref: 20 degC
-    beta: 1              # grain stress F/d^2 over pack stress (assumed)
-    floor: 0.4           # fragments are stronger (Weibull size effect); assumed
-    rate_cap: 1e12
-  embedment: {on: true, tau: 2 d, factor: 2}  # elastic Hertz into granite (a few um), doubling with time (assumed)
-  dissolution:                                # pressure solution: hours to weeks above 150-200 degC
-    on: true
-    time: 14 d
-    activation_energy: 75 kJ/mol              # quartz dissolution ~70-90 kJ/mol
-    T_ref: 200 degC
-    sigma_ref: 25 MPa
-    d_ref: 0.5 mm
-    max: 0.1
-numerics:
-  rtol: 1e-6             # from the work-precision study (docs/performance.md)
-  method: cvode-bdf
-  trajectory_points: 120
-rank:
-  metric: mean           # life-averaged conductivity; also end, threshold, 1d, 30d, 1y, 5y, 20y
-  bounds: true           # every candidate also at -1/+1 sigma of the pack response
-candidates:              # defaults per type and mesh: FORGE.md (cpl_rank.c lists the sources)
-  types: [white_sand, resin_coated_sand, lwc, intermediate_ceramic, bauxite]
-  meshes: ["20/40", "30/50", "40/70", "100"]
+# The default FORGE study, the main job (`propcond study` with no argument):
+# the DEM grid over the candidates' sizes and strengths -> the surrogate fitted
+# to it, with its measured error -> every candidate proppant ranked by the
+# conductivity it keeps over 20 years at Utah FORGE (DESIGN.md section 5).
+# Each stage is cached: a second run with nothing changed runs no DEM and no fit.
+# Run: propcond study -o out/forge        (about 15 CPU-minutes on 2 cores from scratch)
+kind: study
+grid: forge-grid.yaml   # 96 DEM points: 4 sizes x 4 strengths x 2 Weibull moduli x 3 seeds
+rank: forge-rank.yaml   # site, schedule, mechanisms and the 20 default candidates (FORGE.md)

@@ -1,5 +1,5 @@
 /* cpl_config.c - the `kind: rank` and `kind: table` config schema of the
- * coupling study (configs/forge.yaml): site, rock, fracture, mechanisms,
+ * coupling study (configs/forge-rank.yaml): site, rock, fracture, mechanisms,
  * numerics, ranking and table options as a flat pc_key table; the schedule
  * and the candidates (lists of maps) through the node accessors. */
 #include <math.h>
