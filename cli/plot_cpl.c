@@ -383,12 +383,12 @@ int plot_table(plot_env *env, pc_store *st, const char *file)
     snprintf(what, sizeof what, "conductivity against closure stress after %.3g days", time / DAY);
     plot_fig f;
     if (plot_fig_begin(env, &f, name, what, file) == 0) {
-      fprintf(f.gp, "set title 'Conductivity against closure stress after %.3g days at %.0f {/Symbol \\260}C'\n", time / DAY,
-              temp - 273.15);
-      fprintf(f.gp, "set xlabel 'closure stress, MPa'\nset x2label 'closure stress, psi'\n"
+      fprintf(f.gp, "set title 'Conductivity against closure stress after %.3g days at %.0f {/Symbol \\260}C (top axis: psi)'\n",
+              time / DAY, temp - 273.15);
+      fprintf(f.gp, "set xlabel 'closure stress, MPa'\n"
                     "set link x2 via x*145.0377 inverse x/145.0377\nset x2tics 2000\nset xtics nomirror\n"
                     "set ylabel 'conductivity, md ft (log scale)'\nset logscale y\nset key outside right top font ',9'\n"
-                    "set rmargin 28\n");
+                    "set rmargin 30\n");
       for (int j = 2; j < t.nc; j++) {
         char com[200];
         snprintf(com, sizeof com, "%s: closure stress MPa, conductivity md ft", t.cols[j]);
