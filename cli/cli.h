@@ -68,6 +68,14 @@ int pc_cli_load_config(pc_cli_env *env, const char *path, const pc_cli_multi *se
 int pc_cli_fail(pc_cli_env *env, const char *what);
 
 
+/* Run fn(env, arg) in a child process and return its exit code; a child
+ * killed by a signal (HDF5 crashing on a corrupt file) or by the timeout
+ * (timeout_s, 0: none; PROPCOND_READ_TIMEOUT overrides) becomes a message
+ * naming `file` and PC_EXIT_USAGE. mem_limit caps the child's address space
+ * (bytes, 0: none; not under ASan). For read-only commands only. */
+int pc_cli_run_isolated(pc_cli_env *env, const char *file, int (*fn)(pc_cli_env *, void *), void *arg,
+                        unsigned timeout_s, unsigned long long mem_limit);
+
 /* Find a command by name (NULL if none). */
 const pc_cli_command *pc_cli_find_command(const char *name);
 /* Parse argv (argv[0] ignored, argv[1] the command) with the command's option
