@@ -167,10 +167,15 @@ static pc_status run(pc_ctx *ctx, const opts *o)
   s->dt = o->dt;
   printf("DT %.9g CRIT %.9g\n", s->dt, s->dt_crit);
 
-  /* settlement: amplified gravity, platen held at the cloud's top */
+  /* settlement: amplified gravity, platen held at the cloud's top. Lists
+   * and forces are set up before the clock starts, as LIGGGHTS's `run` does
+   * before its "Loop time" */
   s->g = o->g_settle;
   s->zp = o->z_cloud;
   s->vp = 0;
+  st = dem_neighbors_update(s);
+  if (st != PC_OK) goto done;
+  dem_forces(s);
   double t0 = pc_now(), c0 = cpu_now();
   st = dem_steps(s, o->n_settle);
   double t_settle = pc_now() - t0, c_settle = cpu_now() - c0;
@@ -190,6 +195,7 @@ static pc_status run(pc_ctx *ctx, const opts *o)
   s->g = o->g;
   s->zp = o->z_start > 0 ? o->z_start : dem_pack_top(s);
   s->vp = -o->v_load;
+  dem_forces(s); /* the new gravity and platen, before the clock (LIGGGHTS's setup) */
   printf("PLATEN_START %.12g\n", s->zp);
   double t_load = 0, c_load = 0;
   for (long k = 0; k < o->n_load; k += o->print_every) {
