@@ -34,6 +34,7 @@ typedef struct {
 typedef struct {
   double *k, *strain;  /* nprop x ns */
   double wall_s;       /* per curve, s (mean over proppants) */
+  double steps;        /* DEM time steps per curve (all stages, all seeds; mean over proppants); NAN: not DEM */
   double setup_s;      /* one-off cost (surrogate: its grid's DEM runs + the fit), s; NAN if unknown */
   int runs, failed;    /* DEM runs behind it, and how many failed */
   double k_rmse, k_max, e_rmse, e_max;
@@ -82,7 +83,7 @@ static pc_status collect_dem(pc_cli_env *env, pc_store *st, const dem_grid *g, c
     free(col);
     return pc_raise(env->ctx, PC_ERR_NOMEM, "out of memory");
   }
-  double wall = 0;
+  double wall = 0, steps = 0;
   for (int p = 0; p < c->nprop; p++) {
     double wp = 0;
     for (int s = 0; s < nseed; s++) {
@@ -97,6 +98,8 @@ static pc_status collect_dem(pc_cli_env *env, pc_store *st, const dem_grid *g, c
         for (int i = 0; i < ns; i++) k[s * ns + i] = e[s * ns + i] = NAN;
       }
       if (isfinite(w)) wp += w;
+      long nst = 0;
+      if (pc_store_get_attr_long(st, group, "steps", &nst) == PC_OK) steps += (double)nst;
     }
     wall += wp;
     for (int i = 0; i < ns; i++) {
@@ -107,6 +110,7 @@ static pc_status collect_dem(pc_cli_env *env, pc_store *st, const dem_grid *g, c
     }
   }
   r->wall_s = wall / c->nprop;
+  r->steps = steps / c->nprop;
   r->setup_s = 0;
   if (r->failed) snprintf(r->note, sizeof r->note, "%d of %d DEM runs failed (mean over the others)", r->failed, r->runs);
   free(k);
@@ -296,12 +300,14 @@ static void print_table(const sur_fid_config *c, const fid_result *res)
   printf("error against run time: %d proppant%s at", c->nprop, c->nprop == 1 ? "" : "s");
   for (int i = 0; i < c->stresses.n; i++) printf("%s %g", i ? "," : "", c->stresses.v[i] / 1e6);
   printf(" MPa, against the reference (full DEM, mean over %d seed%s)\n", c->seeds.n, c->seeds.n == 1 ? "" : "s");
-  printf("%-18s %-44s %11s %9s %9s %9s %9s\n", "fidelity", "what it changes", "wall s/crv", "K/K0 rms", "K/K0 max",
-         "strain rms", "strain max");
+  printf("%-18s %-44s %10s %9s %9s %9s %10s %10s\n", "fidelity", "what it changes", "wall s/crv", "steps/crv",
+         "K/K0 rms", "K/K0 max", "strain rms", "strain max");
   for (int f = 0; f < c->nfid; f++) {
     const fid_result *r = &res[f];
-    printf("%-18s %-44.44s %11.3g %9.4f %9.4f %9.4f %9.4f\n", c->fid[f].name, c->fid[f].what, r->wall_s, r->k_rmse,
-           r->k_max, r->e_rmse, r->e_max);
+    char st[32] = "-";
+    if (isfinite(r->steps)) snprintf(st, sizeof st, "%.3g", r->steps);
+    printf("%-18s %-44.44s %10.3g %9s %9.4f %9.4f %10.4f %10.4f\n", c->fid[f].name, c->fid[f].what, r->wall_s, st,
+           r->k_rmse, r->k_max, r->e_rmse, r->e_max);
   }
   for (int f = 0; f < c->nfid; f++)
     if (res[f].note[0] || strlen(c->fid[f].what) > 44)
@@ -312,10 +318,10 @@ static void print_table(const sur_fid_config *c, const fid_result *res)
 static pc_status write_store(pc_cli_env *env, const char *path, pc_cfg *cfg, const sur_fid_config *c,
                              const fid_result *res, double wall, double start_unix)
 {
-  enum { NCOL = 11 };
+  enum { NCOL = 12 };
   static const char *const cols[NCOL] = {"fidelity", "model", "wall_s", "setup_s", "k_rmse", "k_max",
-                                         "strain_rmse", "strain_max", "runs", "runs_failed", "is_reference"};
-  static const char *const units[NCOL] = {"", "", "s", "s", "", "", "", "", "", "", ""};
+                                         "strain_rmse", "strain_max", "runs", "runs_failed", "is_reference", "steps"};
+  static const char *const units[NCOL] = {"", "", "s", "s", "", "", "", "", "", "", "", ""};
   int ns = c->stresses.n;
   size_t ncurve = (size_t)c->nfid * (size_t)c->nprop * (size_t)ns;
   double *t = calloc((size_t)c->nfid * NCOL, sizeof *t), *cv = calloc(ncurve * 5, sizeof *cv);
@@ -327,7 +333,7 @@ static pc_status write_store(pc_cli_env *env, const char *path, pc_cfg *cfg, con
   for (int f = 0; s == PC_OK && f < c->nfid; f++) {
     const fid_result *r = &res[f];
     double row[NCOL] = {f, c->fid[f].model, r->wall_s, r->setup_s, r->k_rmse, r->k_max,
-                        r->e_rmse, r->e_max, r->runs, r->failed, f == 0};
+                        r->e_rmse, r->e_max, r->runs, r->failed, f == 0, r->steps};
     memcpy(t + (size_t)f * NCOL, row, sizeof row);
     ln += (size_t)snprintf(names + ln, cap - ln, "%s\n", c->fid[f].name);
     lw += (size_t)snprintf(what + lw, cap - lw, "%s\n", c->fid[f].what);
@@ -356,7 +362,8 @@ static pc_status write_store(pc_cli_env *env, const char *path, pc_cfg *cfg, con
   if (s == PC_OK)
     s = pc_store_attr_str(st, "/fidelity/table", "rows",
                           "one per fidelity, in /fidelity/names order (row 0 the reference); model 0 dem, "
-                          "1 surrogate, 2 analytic; wall_s per curve; errors absolute, against the reference");
+                          "1 surrogate, 2 analytic; wall_s and steps (DEM time steps, NaN: not DEM) per curve; "
+                          "errors absolute, against the reference");
   if (s == PC_OK) s = pc_store_write_text(st, "/fidelity/names", names);
   if (s == PC_OK) s = pc_store_write_text(st, "/fidelity/what", what);
   if (s == PC_OK) s = pc_store_write_text(st, "/fidelity/proppants", props);
@@ -436,6 +443,7 @@ static int run_fidelity(pc_cli_env *env, void *vopts)
     res[f].k = calloc((size_t)(c->nprop * ns), sizeof(double));
     res[f].strain = calloc((size_t)(c->nprop * ns), sizeof(double));
     res[f].setup_s = NAN;
+    res[f].steps = NAN;
     if (!res[f].k || !res[f].strain) {
       fprintf(stderr, "propcond: error: out of memory\n");
       rc = PC_EXIT_FAILED;
