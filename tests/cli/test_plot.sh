@@ -143,5 +143,17 @@ rc=$?
 el=$(($(date +%s) - start))
 [ $rc -eq 1 ] && grep -q "did not finish" "$T/err" && [ $el -lt 10 ] && ok || bad "hanging gnuplot: exit $rc after ${el}s: $(cat "$T/err")"
 
+# --- the ParaView snapshot renderer, where ParaView and Xvfb are installed (not in
+# tools/install-deps: paraview is large); xvfb-run -a can lose the race for a display: retry
+if command -v pvbatch >/dev/null 2>&1 && command -v xvfb-run >/dev/null 2>&1; then
+  for try in 1 2 3; do
+    timeout 120 xvfb-run -a pvbatch "$S/tools/render_snapshot.py" "$T/b.h5" -o "$T/snap.png" --size 640x480 >"$T/pv.out" 2>&1 &&
+      grep -q "^render_snapshot: wrote" "$T/pv.out" && break
+  done
+  png_ok "$T/snap.png" 640 480 && ok || bad "render_snapshot.py: $(grep -v '^ *[0-9]* *0x' "$T/pv.out" | tail -5)"
+else
+  echo "skip: ParaView snapshot (pvbatch or xvfb-run not installed)"
+fi
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
