@@ -228,7 +228,7 @@ static void resolve_fidelity(pc_cfg *cfg, const pc_node *item, int i, sur_fid_co
                    j == 0 ? " (the reference row is 'reference')" : "");
       return;
     }
-  snprintf(f->name, sizeof f->name, "%s", it.name);
+  snprintf(f->name, sizeof f->name, "%.*s", SUR_FID_NAME_MAX - 1, it.name); /* length checked above */
   snprintf(f->what, sizeof f->what, "%s", it.what);
   f->model = it.model;
   if (f->model != SUR_FID_DEM) {
@@ -268,15 +268,16 @@ static void resolve_fidelity(pc_cfg *cfg, const pc_node *item, int i, sur_fid_co
     f->seeds = it.seeds.n ? it.seeds : c->seeds;
     if (!seeds_ok(cfg, item, label, &f->seeds)) return;
     if (!f->what[0]) {
+      char w[PC_STR_MAX] = "";
       size_t len = 0;
-      for (int k = 0; k < n && len + 4 < sizeof f->what; k++)
-        len += (size_t)snprintf(f->what + len, sizeof f->what - len, "%s%s", k ? ", " : "", f->set[k]);
-      if (it.seeds.n && len + 8 < sizeof f->what) {
+      for (int k = 0; k < n && len + 4 < sizeof w; k++)
+        len += (size_t)snprintf(w + len, sizeof w - len, "%s%s", k ? ", " : "", f->set[k]);
+      if (it.seeds.n && len + 8 < sizeof w) {
         char st[128];
         seeds_text(&f->seeds, st, sizeof st);
-        snprintf(f->what + len, sizeof f->what - len, "%sseeds %s", len ? ", " : "", st);
+        snprintf(w + len, sizeof w - len, "%sseeds %s", len ? ", " : "", st);
       }
-      if (!f->what[0]) snprintf(f->what, sizeof f->what, "the reference scene");
+      snprintf(f->what, sizeof f->what, "%s", w[0] ? w : "the reference scene");
     }
   } else if (f->model == SUR_FID_SURROGATE) {
     if (!!it.grid[0] == !!it.surrogate[0]) {
