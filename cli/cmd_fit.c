@@ -114,6 +114,24 @@ static int write_refine(pc_cli_env *env, const sur_model *m, long n, const char 
   return PC_EXIT_OK;
 }
 
+
+typedef struct {
+  const char *path, *group;
+} fit_probe;
+
+static int probe_grid(pc_cli_env *env, void *arg)
+{
+  const fit_probe *pr = arg;
+  pc_store *in = NULL;
+  if (pc_store_open(env->ctx, pr->path, PC_STORE_READ, &in) != PC_OK) return PC_EXIT_OK; /* reported below */
+  sur_dataset *ds = NULL;
+  if (pc_store_exists(in, pr->group) && sur_dataset_create(env->ctx, &ds) == PC_OK)
+    (void)sur_dataset_read_store(ds, in, pr->group);
+  sur_dataset_destroy(&ds);
+  pc_store_close(&in);
+  return PC_EXIT_OK;
+}
+
 static int run_fit(pc_cli_env *env, void *vopts)
 {
   fit_opts *o = vopts;
@@ -134,6 +152,11 @@ static int run_fit(pc_cli_env *env, void *vopts)
     fprintf(stderr, ")\n");
     return PC_EXIT_USAGE;
   }
+  /* Read the grid once in a child process first: a corrupt store can crash
+   * libhdf5 itself, which must be a message and exit 2, not a core dump. */
+  fit_probe pr = {src, o->group ? o->group : "/points"};
+  int prc = pc_cli_run_isolated(env, src, probe_grid, &pr, 0, 0);
+  if (prc != PC_EXIT_OK) return prc;
   double t0 = pc_now();
   pc_store *in = NULL;
   if (pc_store_open(env->ctx, src, PC_STORE_READ, &in) != PC_OK) {

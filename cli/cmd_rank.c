@@ -22,6 +22,28 @@ typedef struct {
 int pc_cpl_open_response(pc_cli_env *env, const char *surr_path, cpl_study *s, sur_model **sm,
                          cpl_response *resp, char *name, size_t name_size);
 
+/* The surrogate read once in a child process first (pc_cli_run_isolated): a
+ * corrupt file can crash libhdf5 itself, which must be a message and exit 2,
+ * not a core dump of the ranking (found by corrupting surrogate stores). */
+typedef struct {
+  const char *path;
+} surr_probe;
+
+static int probe_surrogate(pc_cli_env *env, void *arg)
+{
+  const surr_probe *pr = arg;
+  pc_store *st = NULL;
+  if (pc_store_open(env->ctx, pr->path, PC_STORE_READ, &st) != PC_OK) return PC_EXIT_OK; /* reported below */
+  sur_model *m = NULL;
+  if (pc_store_exists(st, "/surrogate") && sur_load(env->ctx, st, "/surrogate", &m) == PC_OK) {
+    char *src = NULL;
+    if (pc_store_get_attr_str(st, "/surrogate", "source", &src) == PC_OK) pc_free(env->ctx, src, strlen(src) + 1);
+    sur_model_destroy(&m);
+  }
+  pc_store_close(&st);
+  return PC_EXIT_OK;
+}
+
 int pc_cpl_open_response(pc_cli_env *env, const char *surr_path, cpl_study *s, sur_model **sm,
                          cpl_response *resp, char *name, size_t name_size)
 {
@@ -34,6 +56,9 @@ int pc_cpl_open_response(pc_cli_env *env, const char *surr_path, cpl_study *s, s
     *resp = (cpl_response){cpl_response_analytic, &s->analytic, name};
     return PC_EXIT_OK;
   }
+  surr_probe pr = {surr_path};
+  int prc = pc_cli_run_isolated(env, surr_path, probe_surrogate, &pr, 120, 2ULL << 30);
+  if (prc != PC_EXIT_OK) return prc;
   pc_store *st = NULL;
   /* A file that is not a fitted surrogate is bad input (exit 2), not a failed run. */
   if (pc_store_open(env->ctx, surr_path, PC_STORE_READ, &st) != PC_OK) {

@@ -17,6 +17,9 @@ if [ ! -x "$bin" ] || [ ! -f "$manifest" ]; then
   echo "$0: need an executable '$bin' and $manifest" >&2
   exit 2
 fi
+# Under ASan a memory error in a reading child must end it by a signal (as the
+# crash itself would without ASan), so that the parent reports it: abort.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}abort_on_error=1"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 passed=0
