@@ -55,11 +55,13 @@ static const pc_key item_keys[] = {
      "dem: seeds of this fidelity's curve, mean over them (default: the reference's)"},
     {"form", PC_KEY_STRING, NULL, 0, -1, "auto", IOFF(form), NULL, "surrogate fit: curve form or auto"},
     {"interp", PC_KEY_STRING, NULL, 0, -1, "auto", IOFF(interp), NULL, "surrogate fit: interpolator or auto"},
-    {"hertz_c", PC_KEY_REAL, NULL, 0, 1e4, "0", IOFF(hertz_c), NULL,
+    /* Defaults shown are cpl_analytic_defaults' (coupling/cpl_model.c); an absent key
+     * takes the coupling's value at run time (cmd_fidelity.c), so they cannot drift. */
+    {"hertz_c", PC_KEY_REAL, NULL, 0, 1e4, "46", IOFF(hertz_c), NULL,
      "analytic: coefficient of the Hertzian strain (s'/E*)^(2/3) (default: the coupling's)"},
-    {"beta", PC_KEY_REAL, NULL, 1e-6, 1e3, "1", IOFF(beta), NULL,
+    {"beta", PC_KEY_REAL, NULL, 1e-6, 1e3, "0.5", IOFF(beta), NULL,
      "analytic: grain stress / pack stress (default: the coupling's)"},
-    {"e_lim", PC_KEY_REAL, NULL, 0, 20, "0", IOFF(e_lim), NULL,
+    {"e_lim", PC_KEY_REAL, NULL, 0, 20, "0.25", IOFF(e_lim), NULL,
      "analytic: void ratio a fully compacted pack tends to (default: the coupling's)"},
     {"crushing", PC_KEY_BOOL, NULL, 0, 1, "false", IOFF(crushing), NULL,
      "analytic: Weibull crushing and fines on (false: unbreakable compression law)"},
