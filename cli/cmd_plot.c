@@ -56,7 +56,7 @@ static int make_dir(const char *path)
   return stat(p, &sb) == 0 && S_ISDIR(sb.st_mode) ? 0 : -1;
 }
 
-static int run_plot(pc_cli_env *env, void *vopts)
+static int do_plot(pc_cli_env *env, void *vopts)
 {
   plot_opts *o = vopts;
   int n = o->common.npos;
@@ -186,6 +186,16 @@ static int run_plot(pc_cli_env *env, void *vopts)
     return PC_EXIT_FAILED;
   }
   return PC_EXIT_OK;
+}
+
+/* Read in a child (cli/isolate.c): HDF5 1.10 can crash on a corrupt store;
+ * that becomes a message and exit 2. The address-space cap (4 GiB) is
+ * inherited by gnuplot, which needs far less. */
+static int run_plot(pc_cli_env *env, void *vopts)
+{
+  plot_opts *o = vopts;
+  const char *file = o->common.npos ? o->common.pos[0] : (o->work_precision ? o->work_precision : "plot");
+  return pc_cli_run_isolated(env, file, do_plot, vopts, 900, 4ULL << 30);
 }
 
 static const pc_cli_opt plot_options[] = {
