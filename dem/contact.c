@@ -145,17 +145,37 @@ pc_status dem_neighbors_build(dem_scene *s)
   return PC_OK;
 }
 
+/* Largest squared displacement since the last build, and whether any radius
+ * changed (restrict parameters: a vectorised pass without sqrt). */
+static double max_disp2(long n, const double *restrict x, const double *restrict y, const double *restrict z,
+                        const double *restrict xb, const double *restrict yb, const double *restrict zb,
+                        const double *restrict r, const double *restrict rb, int *grew)
+{
+  double m = 0;
+  int g = 0;
+  for (long i = 0; i < n; i++) {
+    double dx = x[i] - xb[i], dy = y[i] - yb[i], dz = z[i] - zb[i];
+    double d2 = dx * dx + dy * dy + dz * dz;
+    m = d2 > m ? d2 : m;
+    g |= r[i] != rb[i];
+  }
+  *grew = g;
+  return m;
+}
+
 pc_status dem_neighbors_update(dem_scene *s)
 {
   if (!s->nbr_dirty) {
     double lim = 0.5 * s->skin;
-    int need = 0;
-    for (long i = 0; i < s->n; i++) {
-      double dx = s->x[i] - s->xb[i], dy = s->y[i] - s->yb[i], dz = s->z[i] - s->zb[i];
-      double d = sqrt(dx * dx + dy * dy + dz * dz) + (s->r[i] - s->rb[i]);
-      if (d > lim) {
-        need = 1;
-        break;
+    int grew = 0, need = 0;
+    double m2 = max_disp2(s->n, s->x, s->y, s->z, s->xb, s->yb, s->zb, s->r, s->rb, &grew);
+    if (!grew) {
+      need = m2 > lim * lim;
+    } else {
+      /* growing radii (preparation, FRM): the exact test |dx| + dr */
+      for (long i = 0; i < s->n && !need; i++) {
+        double dx = s->x[i] - s->xb[i], dy = s->y[i] - s->yb[i], dz = s->z[i] - s->zb[i];
+        need = sqrt(dx * dx + dy * dy + dz * dz) + (s->r[i] - s->rb[i]) > lim;
       }
     }
     if (!need) return PC_OK;
@@ -249,9 +269,13 @@ static inline __attribute__((always_inline)) void force_loop(dem_scene *s, const
       double rs = ri + s->r[j];
       double d2 = dx * dx + dy * dy + dz * dz;
       if (d2 >= rs * rs) {
-        f0[k] = f1[k] = f2[k] = 0;
-        s->dn[k] = 0;
-        s->fn[k] = 0;
+        /* most listed pairs are apart (the skin): clear their history only
+         * when they touched at the last evaluation (dn > 0 exactly then) */
+        if (s->dn[k] != 0) {
+          f0[k] = f1[k] = f2[k] = 0;
+          s->dn[k] = 0;
+          s->fn[k] = 0;
+        }
         continue;
       }
       double dist = sqrt(d2);

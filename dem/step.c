@@ -7,39 +7,38 @@
 #include "dem_internal.h"
 
 /* PFC local damping: each component of the force is reduced by alpha |F|
- * against the velocity, F - alpha |F| sign(v). Inner kernel. */
+ * against the velocity, F - alpha |F| sign(v). Inner kernel, branch-free:
+ * the sign of a velocity component is unpredictable, so a branch on it
+ * mispredicts about half the time; selects of 1.0/0.0 compile to compares,
+ * vectorise, and give the same result bit for bit (sign 0 keeps F). */
 static inline double damp(double f, double v, double alpha)
 {
-  if (v > 0) return f - alpha * fabs(f);
-  if (v < 0) return f + alpha * fabs(f);
-  return f;
+  double sv = (v > 0 ? 1.0 : 0.0) - (v < 0 ? 1.0 : 0.0);
+  return f - alpha * fabs(f) * sv;
+}
+
+/* One velocity component: v += damp(f, v) * inv_mass * h. A function with
+ * restrict parameters (GCC honours restrict on parameters, not on local
+ * copies), so each call is one vectorised stream over three arrays. */
+static void kick_component(long n, double h, double a, double *restrict v, const double *restrict f,
+                           const double *restrict inv)
+{
+  if (a > 0)
+    for (long i = 0; i < n; i++) v[i] += damp(f[i], v[i], a) * (inv[i] * h);
+  else
+    for (long i = 0; i < n; i++) v[i] += f[i] * (inv[i] * h);
 }
 
 static void kick(dem_scene *s, double h)
 {
   const double a = s->alpha;
   const long n = s->n;
-  if (a > 0) {
-    for (long i = 0; i < n; i++) {
-      double im = s->im[i] * h, iI = s->iI[i] * h;
-      s->vx[i] += damp(s->fx[i], s->vx[i], a) * im;
-      s->vy[i] += damp(s->fy[i], s->vy[i], a) * im;
-      s->vz[i] += damp(s->fz[i], s->vz[i], a) * im;
-      s->wx[i] += damp(s->tx[i], s->wx[i], a) * iI;
-      s->wy[i] += damp(s->ty[i], s->wy[i], a) * iI;
-      s->wz[i] += damp(s->tz[i], s->wz[i], a) * iI;
-    }
-  } else {
-    for (long i = 0; i < n; i++) {
-      double im = s->im[i] * h, iI = s->iI[i] * h;
-      s->vx[i] += s->fx[i] * im;
-      s->vy[i] += s->fy[i] * im;
-      s->vz[i] += s->fz[i] * im;
-      s->wx[i] += s->tx[i] * iI;
-      s->wy[i] += s->ty[i] * iI;
-      s->wz[i] += s->tz[i] * iI;
-    }
-  }
+  kick_component(n, h, a, s->vx, s->fx, s->im);
+  kick_component(n, h, a, s->vy, s->fy, s->im);
+  kick_component(n, h, a, s->vz, s->fz, s->im);
+  kick_component(n, h, a, s->wx, s->tx, s->iI);
+  kick_component(n, h, a, s->wy, s->ty, s->iI);
+  kick_component(n, h, a, s->wz, s->tz, s->iI);
 }
 
 pc_status dem_step(dem_scene *s)
