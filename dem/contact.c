@@ -180,6 +180,12 @@ pc_status dem_neighbors_update(dem_scene *s)
     }
     if (!need) return PC_OK;
   }
+  /* a periodic spatial sort keeps neighbours near in memory (the cloud's
+   * insertion order is random in space; particles wander) */
+  if (s->n >= DEM_SORT_MIN_N && (s->cnt.nbr_builds == 0 || s->cnt.nbr_builds - s->sorted_at_build >= DEM_SORT_EVERY)) {
+    dem_particles_sort(s);
+    s->sorted_at_build = s->cnt.nbr_builds;
+  }
   return dem_neighbors_build(s);
 }
 

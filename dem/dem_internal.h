@@ -79,6 +79,9 @@ struct dem_scene {
   long *cell_start;      /* gx*gy*gz+1 */
   long *cell_items;      /* cap: particle indices sorted by cell */
   long *pcell;           /* cap: cell of each particle */
+  double *sort_d;        /* cap: scratch of the spatial sort (dem_particles_sort) */
+  long *sort_l;          /* cap: scratch of the spatial sort */
+  long sorted_at_build;  /* cnt.nbr_builds at the last spatial sort */
 
   /* ---- walls ---- */
   double Rc;             /* cylinder radius, m */
@@ -130,6 +133,14 @@ pc_status dem_particles_add(dem_scene *s, const double pos[3], const double vel[
  * from n-1 to i), pair histories of i are dropped and those of the moved
  * particle are remapped; the list stays valid. Cannot fail. */
 void dem_particles_remove(dem_scene *s, long i);
+/* Reorder the particles by grid cell (z, y, x), so that neighbours are near
+ * in memory; every per-particle array is permuted and the pair list with its
+ * histories is remapped (valid, rows ascending). Indices change, ids do not.
+ * dem_neighbors_update calls it before every DEM_SORT_EVERY-th rebuild of
+ * scenes with at least DEM_SORT_MIN_N particles. Cannot fail. */
+void dem_particles_sort(dem_scene *s);
+#define DEM_SORT_EVERY 8
+#define DEM_SORT_MIN_N 2048
 /* Recompute mass/inertia of particle i from its radius (after a radius change). */
 void dem_particle_set_radius(dem_scene *s, long i, double radius);
 /* Recompute r_min/r_max and the critical step (and dt when automatic);

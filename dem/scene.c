@@ -56,6 +56,8 @@ pc_status dem_particles_reserve(dem_scene *s, long need)
     GROW(s->ncontact, int, old, nc);
     GROW(s->cell_items, long, old, nc);
     GROW(s->pcell, long, old, nc);
+    GROW(s->sort_d, double, old, nc);
+    GROW(s->sort_l, long, old, nc);
     GROW(s->nbr_start, long, old + 1, nc + 1);
     GROW(s->nbr_start2, long, old + 1, nc + 1);
     if (old == 0) s->nbr_start[0] = s->nbr_start2[0] = 0;
@@ -136,6 +138,108 @@ static void sort_row(long *j, double *f0, double *f1, double *f2, double *dn, do
     }
     j[q + 1] = jj, f0[q + 1] = t0, f1[q + 1] = t1, f2[q + 1] = t2, dn[q + 1] = td, fn[q + 1] = tf;
   }
+}
+
+static void permute_d(dem_scene *s, double **arr, const long *perm)
+{
+  double *src = *arr, *dst = s->sort_d;
+  for (long q = 0; q < s->n; q++) dst[q] = src[perm[q]];
+  *arr = dst, s->sort_d = src; /* same capacity: swap the buffers */
+}
+
+static void permute_l(dem_scene *s, long **arr, const long *perm)
+{
+  long *src = *arr, *dst = s->sort_l;
+  for (long q = 0; q < s->n; q++) dst[q] = src[perm[q]];
+  *arr = dst, s->sort_l = src;
+}
+
+static void permute_i(dem_scene *s, int *arr, const long *perm)
+{
+  long *tmp = s->sort_l;
+  for (long q = 0; q < s->n; q++) tmp[q] = arr[perm[q]];
+  for (long q = 0; q < s->n; q++) arr[q] = (int)tmp[q];
+}
+
+void dem_particles_sort(dem_scene *s)
+{
+  const long n = s->n, ncell = (long)s->gx * s->gy * s->gz;
+  if (n < 2) return;
+  /* perm[q] = old index of the q-th particle in cell order (a stable
+   * counting sort, as in the neighbour build); inv[old] = new */
+  long *cs = s->cell_start, *perm = s->cell_items, *inv = s->pcell;
+  memset(cs, 0, (size_t)(ncell + 1) * sizeof(long));
+  for (long i = 0; i < n; i++) {
+    int cx = (int)floor((s->x[i] - s->gx0) / s->cell_size), cy = (int)floor((s->y[i] - s->gy0) / s->cell_size);
+    int cz = (int)floor(s->z[i] / s->cell_size);
+    cx = cx < 0 ? 0 : (cx >= s->gx ? s->gx - 1 : cx);
+    cy = cy < 0 ? 0 : (cy >= s->gy ? s->gy - 1 : cy);
+    cz = cz < 0 ? 0 : (cz >= s->gz ? s->gz - 1 : cz);
+    inv[i] = ((long)cz * s->gy + cy) * s->gx + cx; /* the cell, for now */
+    cs[inv[i] + 1]++;
+  }
+  for (long c = 0; c < ncell; c++) cs[c + 1] += cs[c];
+  for (long i = 0; i < n; i++) perm[cs[inv[i]]++] = i;
+  for (long q = 0; q < n; q++) inv[perm[q]] = q;
+
+  /* the pair list in new indices, into the spare buffers: count rows by the
+   * new lower index, fill, sort each row; ft is the force on the row's
+   * particle, so it flips when the pair's order flips */
+  long *cnt = s->nbr_start2;
+  for (long a = 0; a <= n; a++) cnt[a] = 0;
+  for (long a = 0; a < n; a++)
+    for (long k = s->nbr_start[a]; k < s->nbr_start[a + 1]; k++) {
+      long a2 = inv[a], b2 = inv[s->nbr_j[k]];
+      cnt[(a2 < b2 ? a2 : b2) + 1]++;
+    }
+  for (long a = 0; a < n; a++) cnt[a + 1] += cnt[a];
+  long *cur = s->sort_l;
+  for (long a = 0; a < n; a++) cur[a] = cnt[a];
+  for (long a = 0; a < n; a++)
+    for (long k = s->nbr_start[a]; k < s->nbr_start[a + 1]; k++) {
+      long a2 = inv[a], b2 = inv[s->nbr_j[k]];
+      long lo = a2 < b2 ? a2 : b2, hi = a2 < b2 ? b2 : a2;
+      long q = cur[lo]++;
+      s->nbr_j2[q] = hi;
+      double sg = a2 < b2 ? 1.0 : -1.0;
+      for (int c = 0; c < 3; c++) s->ft2[c][q] = sg * s->ft[c][k];
+      s->dn2[q] = s->dn[k];
+      s->fn2[q] = s->fn[k];
+    }
+  for (long a = 0; a < n; a++) sort_row(s->nbr_j2, s->ft2[0], s->ft2[1], s->ft2[2], s->dn2, s->fn2, cnt[a], cnt[a + 1]);
+  long *tl;
+  double *td;
+  tl = s->nbr_start, s->nbr_start = s->nbr_start2, s->nbr_start2 = tl;
+  tl = s->nbr_j, s->nbr_j = s->nbr_j2, s->nbr_j2 = tl;
+  for (int c = 0; c < 3; c++) td = s->ft[c], s->ft[c] = s->ft2[c], s->ft2[c] = td;
+  td = s->dn, s->dn = s->dn2, s->dn2 = td;
+  td = s->fn, s->fn = s->fn2, s->fn2 = td;
+
+  /* every per-particle array */
+  double **dv[] = {&s->x, &s->y, &s->z, &s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz, &s->fx, &s->fy,
+                   &s->fz, &s->tx, &s->ty, &s->tz, &s->r, &s->r_final, &s->m, &s->im, &s->iI, &s->xb,
+                   &s->yb, &s->zb, &s->rb};
+  for (size_t k = 0; k < sizeof dv / sizeof dv[0]; k++) permute_d(s, dv[k], perm);
+  for (int w = 0; w < DEM_NWALLS; w++)
+    for (int c = 0; c < 3; c++) permute_d(s, &s->wft[w][c], perm);
+  permute_l(s, &s->id, perm);
+  permute_l(s, &s->parent, perm);
+  permute_i(s, s->generation, perm);
+  permute_i(s, s->ncontact, perm);
+  if (s->fmax) {
+    permute_d(s, &s->fmax, perm);
+    permute_d(s, &s->fmax_nx, perm);
+    permute_d(s, &s->fmax_ny, perm);
+    permute_d(s, &s->fmax_nz, perm);
+    permute_d(s, &s->strength, perm);
+    permute_l(s, &s->fmax_partner, perm);
+    for (long q = 0; q < n; q++)
+      if (s->fmax_partner[q] >= 0) s->fmax_partner[q] = inv[s->fmax_partner[q]];
+  }
+  /* cell_start/cell_items/pcell were used as scratch: the rebuild that
+   * follows refills them */
+  s->nbr_dirty = 1;
+  s->f_valid = 0;
 }
 
 void dem_particles_remove(dem_scene *s, long i)
@@ -310,6 +414,8 @@ void dem_scene_destroy(dem_scene **sp)
   pc_free(ctx, s->fmax_partner, c * sizeof(long));
   pc_free(ctx, s->cell_items, c * sizeof(long));
   pc_free(ctx, s->pcell, c * sizeof(long));
+  pc_free(ctx, s->sort_d, c * sizeof(double));
+  pc_free(ctx, s->sort_l, c * sizeof(long));
   pc_free(ctx, s->nbr_start, (c + 1) * sizeof(long));
   pc_free(ctx, s->nbr_start2, (c + 1) * sizeof(long));
   pc_free(ctx, s->nbr_j, pc * sizeof(long));
