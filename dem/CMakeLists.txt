@@ -11,3 +11,9 @@ else()
 endif()
 target_include_directories(pcdem ${_SCOPE} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcdem ${_SCOPE} pccore GSL::gsl m)
+# One scene's step loop on threads (dem_params.threads; results do not depend
+# on the thread count). Without OpenMP the pragmas are ignored: serial.
+find_package(OpenMP COMPONENTS C)
+if(OpenMP_C_FOUND AND PC_DEM_SRC)
+  target_link_libraries(pcdem PUBLIC OpenMP::OpenMP_C)
+endif()

@@ -8,6 +8,9 @@
 #include <string.h>
 
 #include "dem_internal.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 static long cell_of(const dem_scene *s, double x, double y, double z)
 {
@@ -142,14 +145,16 @@ pc_status dem_neighbors_build(dem_scene *s)
   for (long i = 0; i < n; i++) s->xb[i] = s->x[i], s->yb[i] = s->y[i], s->zb[i] = s->z[i], s->rb[i] = s->r[i];
   s->nbr_dirty = 0;
   s->cnt.nbr_builds++;
+  s->nbr_version++;
   return PC_OK;
 }
 
 /* Largest squared displacement since the last build, and whether any radius
  * changed (restrict parameters: a vectorised pass without sqrt). */
-static double max_disp2(long n, const double *restrict x, const double *restrict y, const double *restrict z,
-                        const double *restrict xb, const double *restrict yb, const double *restrict zb,
-                        const double *restrict r, const double *restrict rb, int *grew)
+static double max_disp2_serial(long n, const double *restrict x, const double *restrict y,
+                               const double *restrict z, const double *restrict xb, const double *restrict yb,
+                               const double *restrict zb, const double *restrict r, const double *restrict rb,
+                               int *grew)
 {
   double m = 0;
   int g = 0;
@@ -163,12 +168,36 @@ static double max_disp2(long n, const double *restrict x, const double *restrict
   return m;
 }
 
+static double max_disp2(int nth, long n, const double *x, const double *y, const double *z, const double *xb,
+                        const double *yb, const double *zb, const double *r, const double *rb, int *grew)
+{
+  if (nth <= 1 || n < DEM_THREAD_MIN_N) return max_disp2_serial(n, x, y, z, xb, yb, zb, r, rb, grew);
+  double m = 0;
+  int g = 0;
+  /* each thread its slice; max and or are exact in any order */
+#pragma omp parallel num_threads(nth) reduction(max : m) reduction(| : g)
+  {
+#ifdef _OPENMP
+    long t = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+    long t = 0, nt = 1;
+#endif
+    long lo = n * t / nt, hi = n * (t + 1) / nt;
+    int gg = 0;
+    double mm = max_disp2_serial(hi - lo, x + lo, y + lo, z + lo, xb + lo, yb + lo, zb + lo, r + lo, rb + lo, &gg);
+    m = mm > m ? mm : m;
+    g |= gg;
+  }
+  *grew = g;
+  return m;
+}
+
 pc_status dem_neighbors_update(dem_scene *s)
 {
   if (!s->nbr_dirty) {
     double lim = 0.5 * s->skin;
     int grew = 0, need = 0;
-    double m2 = max_disp2(s->n, s->x, s->y, s->z, s->xb, s->yb, s->zb, s->r, s->rb, &grew);
+    double m2 = max_disp2(s->p.threads > 1 ? s->p.threads : 1, s->n, s->x, s->y, s->z, s->xb, s->yb, s->zb, s->r, s->rb, &grew);
     if (!grew) {
       need = m2 > lim * lim;
     } else {
@@ -250,107 +279,240 @@ static inline void wall_contact(dem_scene *s, long i, int w, double nx, double n
   }
 }
 
+/* Per-row sums of the pair loop, merged in row order by both the serial and
+ * the threaded loop, so that the scene's scalars do not depend on the thread
+ * count. */
+typedef struct {
+  double e, fc, mfc, mov, sov;
+  long nc;
+} row_sums;
+
+/* One listed pair k = (i, j): Hertz normal force, Mindlin history update and
+ * Coulomb cap. Returns 0 when apart (history cleared); else the force on i
+ * (F), the moment direction n x t (M, the levers are r - dn/2), and adds to
+ * the row sums. Inner kernel. */
+static inline __attribute__((always_inline)) int pair_force(dem_scene *s, long i, long k, const double Es,
+                                                             const double Gs, const double mu, const double dt,
+                                                             double *F, double *M, double *nrm, double *Fn_out,
+                                                             row_sums *rw)
+{
+  /* material scalars come as arguments: loaded from s here they would be
+   * reloaded after every store into a double array (same type, may alias) */
+  double *f0 = s->ft[0], *f1 = s->ft[1], *f2 = s->ft[2];
+  const double xi = s->x[i], yi = s->y[i], zi = s->z[i], ri = s->r[i];
+  long j = s->nbr_j[k];
+  double dx = s->x[j] - xi, dy = s->y[j] - yi, dz = s->z[j] - zi;
+  double rs = ri + s->r[j];
+  double d2 = dx * dx + dy * dy + dz * dz;
+  if (d2 >= rs * rs) {
+    /* most listed pairs are apart (the skin): clear their history only
+     * when they touched at the last evaluation (dn > 0 exactly then) */
+    if (s->dn[k] != 0) {
+      f0[k] = f1[k] = f2[k] = 0;
+      s->dn[k] = 0;
+      s->fn[k] = 0;
+    }
+    return 0;
+  }
+  double dist = sqrt(d2);
+  double nx = dx / dist, ny = dy / dist, nz = dz / dist; /* from i to j */
+  double del = rs - dist;
+  if (del / rs > rw->mov) rw->mov = del / rs;
+  rw->sov += del / rs;
+  double Rs = ri * s->r[j] / rs;
+  double a = sqrt(Rs * del);
+  double Fn = 4.0 / 3.0 * Es * a * del;
+  double e = 8.0 / 15.0 * Es * a * del * del;
+  double tfx = 0, tfy = 0, tfz = 0;
+  M[0] = M[1] = M[2] = 0;
+  if (mu > 0) {
+    double ai = ri - 0.5 * del, aj = s->r[j] - 0.5 * del;
+    double kt = 8.0 * Gs * a;
+    /* contact point velocity of i relative to j */
+    double vcx = s->vx[i] - s->vx[j] + ai * (s->wy[i] * nz - s->wz[i] * ny) + aj * (s->wy[j] * nz - s->wz[j] * ny);
+    double vcy = s->vy[i] - s->vy[j] + ai * (s->wz[i] * nx - s->wx[i] * nz) + aj * (s->wz[j] * nx - s->wx[j] * nz);
+    double vcz = s->vz[i] - s->vz[j] + ai * (s->wx[i] * ny - s->wy[i] * nx) + aj * (s->wx[j] * ny - s->wy[j] * nx);
+    double vn = vcx * nx + vcy * ny + vcz * nz;
+    double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
+    double h0 = f0[k], h1 = f1[k], h2 = f2[k];
+    rotate_into_plane(&h0, &h1, &h2, nx, ny, nz);
+    /* Mindlin stiffness follows sqrt(delta); on unloading scale the stored
+     * force down with it, so a shrinking contact cannot create energy. */
+    double dprev = s->dn[k];
+    if (dprev > del && dprev > 0) {
+      double sc = sqrt(del / dprev);
+      h0 *= sc, h1 *= sc, h2 *= sc;
+    }
+    h0 -= kt * vtx * dt, h1 -= kt * vty * dt, h2 -= kt * vtz * dt;
+    double ft = sqrt(h0 * h0 + h1 * h1 + h2 * h2), fmx = mu * Fn;
+    if (ft > fmx) {
+      double sc = fmx / ft;
+      h0 *= sc, h1 *= sc, h2 *= sc;
+    }
+    f0[k] = h0, f1[k] = h1, f2[k] = h2;
+    tfx = h0, tfy = h1, tfz = h2;
+    if (kt > 0) e += (h0 * h0 + h1 * h1 + h2 * h2) / (2.0 * kt);
+    /* moments: i about its centre (ai n) x t; j gets (aj n) x t as well
+     * (its lever -aj n times its force -t) */
+    M[0] = ny * tfz - nz * tfy, M[1] = nz * tfx - nx * tfz, M[2] = nx * tfy - ny * tfx;
+  } else {
+    f0[k] = f1[k] = f2[k] = 0;
+  }
+  s->dn[k] = del;
+  s->fn[k] = Fn;
+  F[0] = -Fn * nx + tfx, F[1] = -Fn * ny + tfy, F[2] = -Fn * nz + tfz; /* on i */
+  nrm[0] = nx, nrm[1] = ny, nrm[2] = nz;
+  *Fn_out = Fn;
+  rw->e += e;
+  rw->fc += Fn;
+  if (Fn > rw->mfc) rw->mfc = Fn;
+  rw->nc++;
+  return 1;
+}
+
+static inline void merge_row(const row_sums *rw, double *e_el, double *sum_fc, double *max_fc, double *max_ov,
+                             double *sum_ov, long *nc)
+{
+  *e_el += rw->e;
+  *sum_fc += rw->fc;
+  if (rw->mfc > *max_fc) *max_fc = rw->mfc;
+  if (rw->mov > *max_ov) *max_ov = rw->mov;
+  *sum_ov += rw->sov;
+  *nc += rw->nc;
+}
+
+/* The particles' incoming pairs (k where the particle is the partner j), in
+ * ascending k, i.e. ascending row: the order in which the serial loop adds
+ * them. Rebuilt when the list changed. */
+static void build_incoming(dem_scene *s)
+{
+  long n = s->n, np = s->nbr_start[n];
+  long *st = s->in_start, *cur = s->sort_l;
+  for (long i = 0; i <= n; i++) st[i] = 0;
+  for (long k = 0; k < np; k++) st[s->nbr_j[k] + 1]++;
+  for (long i = 0; i < n; i++) st[i + 1] += st[i];
+  for (long i = 0; i < n; i++) cur[i] = st[i];
+  for (long a = 0; a < n; a++)
+    for (long k = s->nbr_start[a]; k < s->nbr_start[a + 1]; k++) {
+      long q = cur[s->nbr_j[k]]++;
+      s->in_k[q] = k;
+    }
+  s->in_version = s->nbr_version;
+}
+
+/* The pair loop on threads, giving the serial loop's forces bit for bit:
+ * pass 1 evaluates every pair (rows split among threads; each pair's history
+ * is its own) into per-pair force/moment buffers and per-row sums; pass 2
+ * gathers each particle's forces in the serial loop's order (incoming pairs
+ * by ascending row, then its own row). */
+static void pairs_threaded(dem_scene *s, int nth)
+{
+  const long n = s->n;
+  if (s->in_version != s->nbr_version) build_incoming(s);
+  double *PF0 = s->pf[0], *PF1 = s->pf[1], *PF2 = s->pf[2];
+  double *PM0 = s->pm[0], *PM1 = s->pm[1], *PM2 = s->pm[2];
+  unsigned char *touch = s->ptouch;
+  row_sums *RS = (row_sums *)s->row_sums;
+  const int fric = s->mu > 0;
+  const double Es = s->Estar, Gs = s->Gstar, mu = s->mu, dt = s->dt;
+#pragma omp parallel num_threads(nth)
+  {
+#pragma omp for schedule(static)
+    for (long i = 0; i < n; i++) {
+      row_sums rw = {0, 0, 0, 0, 0, 0};
+      for (long k = s->nbr_start[i]; k < s->nbr_start[i + 1]; k++) {
+        double F[3], M[3], nrm[3], Fn;
+        touch[k] = (unsigned char)pair_force(s, i, k, Es, Gs, mu, dt, F, M, nrm, &Fn, &rw);
+        if (touch[k]) {
+          PF0[k] = F[0], PF1[k] = F[1], PF2[k] = F[2];
+          PM0[k] = M[0], PM1[k] = M[1], PM2[k] = M[2];
+        }
+      }
+      RS[i] = rw;
+    }
+#pragma omp for schedule(static)
+    for (long i = 0; i < n; i++) {
+      double fx = 0, fy = 0, fz = -s->m[i] * s->g, tx = 0, ty = 0, tz = 0;
+      int nci = 0;
+      const double ri = s->r[i];
+      for (long q = s->in_start[i]; q < s->in_start[i + 1]; q++) {
+        long k = s->in_k[q];
+        if (!touch[k]) continue;
+        fx -= PF0[k], fy -= PF1[k], fz -= PF2[k];
+        if (fric) {
+          double aj = ri - 0.5 * s->dn[k];
+          tx += aj * PM0[k], ty += aj * PM1[k], tz += aj * PM2[k];
+        }
+        nci++;
+      }
+      for (long k = s->nbr_start[i]; k < s->nbr_start[i + 1]; k++) {
+        if (!touch[k]) continue;
+        fx += PF0[k], fy += PF1[k], fz += PF2[k];
+        if (fric) {
+          double ai = ri - 0.5 * s->dn[k];
+          tx += ai * PM0[k], ty += ai * PM1[k], tz += ai * PM2[k];
+        }
+        nci++;
+      }
+      s->fx[i] = fx, s->fy[i] = fy, s->fz[i] = fz;
+      s->tx[i] = tx, s->ty[i] = ty, s->tz[i] = tz;
+      s->ncontact[i] = nci;
+    }
+  }
+}
+
 static inline __attribute__((always_inline)) void force_loop(dem_scene *s, const int track)
 {
   const long n = s->n;
-  const double Es = s->Estar, Gs = s->Gstar, mu = s->mu, dt = s->dt;
   double e_el = 0, sum_fc = 0, max_fc = 0, sum_w = 0, max_ov = 0, sum_ov = 0;
   long nc = 0, nwc = 0;
-  for (long i = 0; i < n; i++) {
-    s->fx[i] = 0, s->fy[i] = 0, s->fz[i] = -s->m[i] * s->g;
-    s->tx[i] = s->ty[i] = s->tz[i] = 0;
-    s->ncontact[i] = 0;
-    if (track) {
-      s->fmax[i] = 0;
-      s->fmax_partner[i] = -1000;
-    }
-  }
   for (int w = 0; w < DEM_NWALLS; w++) s->wall_f[w] = 0;
-  double *f0 = s->ft[0], *f1 = s->ft[1], *f2 = s->ft[2];
-  for (long i = 0; i < n; i++) {
-    const double xi = s->x[i], yi = s->y[i], zi = s->z[i], ri = s->r[i];
-    for (long k = s->nbr_start[i]; k < s->nbr_start[i + 1]; k++) {
-      long j = s->nbr_j[k];
-      double dx = s->x[j] - xi, dy = s->y[j] - yi, dz = s->z[j] - zi;
-      double rs = ri + s->r[j];
-      double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 >= rs * rs) {
-        /* most listed pairs are apart (the skin): clear their history only
-         * when they touched at the last evaluation (dn > 0 exactly then) */
-        if (s->dn[k] != 0) {
-          f0[k] = f1[k] = f2[k] = 0;
-          s->dn[k] = 0;
-          s->fn[k] = 0;
-        }
-        continue;
-      }
-      double dist = sqrt(d2);
-      double nx = dx / dist, ny = dy / dist, nz = dz / dist; /* from i to j */
-      double del = rs - dist;
-      if (del > max_ov * rs) max_ov = del / rs;
-      sum_ov += del / rs;
-      double Rs = ri * s->r[j] / rs;
-      double a = sqrt(Rs * del);
-      double Fn = 4.0 / 3.0 * Es * a * del;
-      double e = 8.0 / 15.0 * Es * a * del * del;
-      double tfx = 0, tfy = 0, tfz = 0;
-      double ai = ri - 0.5 * del, aj = s->r[j] - 0.5 * del;
-      if (mu > 0) {
-        double kt = 8.0 * Gs * a;
-        /* contact point velocity of i relative to j */
-        double vcx = s->vx[i] - s->vx[j] + ai * (s->wy[i] * nz - s->wz[i] * ny) + aj * (s->wy[j] * nz - s->wz[j] * ny);
-        double vcy = s->vy[i] - s->vy[j] + ai * (s->wz[i] * nx - s->wx[i] * nz) + aj * (s->wz[j] * nx - s->wx[j] * nz);
-        double vcz = s->vz[i] - s->vz[j] + ai * (s->wx[i] * ny - s->wy[i] * nx) + aj * (s->wx[j] * ny - s->wy[j] * nx);
-        double vn = vcx * nx + vcy * ny + vcz * nz;
-        double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
-        double h0 = f0[k], h1 = f1[k], h2 = f2[k];
-        rotate_into_plane(&h0, &h1, &h2, nx, ny, nz);
-        /* Mindlin stiffness follows sqrt(delta); on unloading scale the stored
-         * force down with it, so a shrinking contact cannot create energy. */
-        double dprev = s->dn[k];
-        if (dprev > del && dprev > 0) {
-          double sc = sqrt(del / dprev);
-          h0 *= sc, h1 *= sc, h2 *= sc;
-        }
-        h0 -= kt * vtx * dt, h1 -= kt * vty * dt, h2 -= kt * vtz * dt;
-        double ft = sqrt(h0 * h0 + h1 * h1 + h2 * h2), fmx = mu * Fn;
-        if (ft > fmx) {
-          double sc = fmx / ft;
-          h0 *= sc, h1 *= sc, h2 *= sc;
-        }
-        f0[k] = h0, f1[k] = h1, f2[k] = h2;
-        tfx = h0, tfy = h1, tfz = h2;
-        if (kt > 0) e += (h0 * h0 + h1 * h1 + h2 * h2) / (2.0 * kt);
-        /* moments: i about its centre (ai n) x t; j gets (aj n) x t as well
-         * (its lever -aj n times its force -t) */
-        double mx = ny * tfz - nz * tfy, my = nz * tfx - nx * tfz, mz = nx * tfy - ny * tfx;
-        s->tx[i] += ai * mx, s->ty[i] += ai * my, s->tz[i] += ai * mz;
-        s->tx[j] += aj * mx, s->ty[j] += aj * my, s->tz[j] += aj * mz;
-      } else {
-        f0[k] = f1[k] = f2[k] = 0;
-      }
-      s->dn[k] = del;
-      s->fn[k] = Fn;
-      double Fx = -Fn * nx + tfx, Fy = -Fn * ny + tfy, Fz = -Fn * nz + tfz; /* on i */
-      s->fx[i] += Fx, s->fy[i] += Fy, s->fz[i] += Fz;
-      s->fx[j] -= Fx, s->fy[j] -= Fy, s->fz[j] -= Fz;
-      s->ncontact[i]++, s->ncontact[j]++;
-      e_el += e;
-      sum_fc += Fn;
-      if (Fn > max_fc) max_fc = Fn;
-      nc++;
+  int nth = s->p.threads > 1 ? s->p.threads : 1;
+  if (!track && nth > 1 && n >= DEM_THREAD_MIN_N) {
+    pairs_threaded(s, nth);
+    const row_sums *RS = (const row_sums *)s->row_sums;
+    for (long i = 0; i < n; i++) merge_row(&RS[i], &e_el, &sum_fc, &max_fc, &max_ov, &sum_ov, &nc);
+  } else {
+    for (long i = 0; i < n; i++) {
+      s->fx[i] = 0, s->fy[i] = 0, s->fz[i] = -s->m[i] * s->g;
+      s->tx[i] = s->ty[i] = s->tz[i] = 0;
+      s->ncontact[i] = 0;
       if (track) {
-        if (Fn > s->fmax[i]) {
-          s->fmax[i] = Fn;
-          s->fmax_nx[i] = nx, s->fmax_ny[i] = ny, s->fmax_nz[i] = nz;
-          s->fmax_partner[i] = j;
+        s->fmax[i] = 0;
+        s->fmax_partner[i] = -1000;
+      }
+    }
+    const int fric = s->mu > 0;
+    const double Es = s->Estar, Gs = s->Gstar, mu = s->mu, dt = s->dt;
+    for (long i = 0; i < n; i++) {
+      row_sums rw = {0, 0, 0, 0, 0, 0};
+      const double ri = s->r[i];
+      for (long k = s->nbr_start[i]; k < s->nbr_start[i + 1]; k++) {
+        double F[3], M[3], nrm[3], Fn;
+        if (!pair_force(s, i, k, Es, Gs, mu, dt, F, M, nrm, &Fn, &rw)) continue;
+        long j = s->nbr_j[k];
+        if (fric) {
+          double ai = ri - 0.5 * s->dn[k], aj = s->r[j] - 0.5 * s->dn[k];
+          s->tx[i] += ai * M[0], s->ty[i] += ai * M[1], s->tz[i] += ai * M[2];
+          s->tx[j] += aj * M[0], s->ty[j] += aj * M[1], s->tz[j] += aj * M[2];
         }
-        if (Fn > s->fmax[j]) {
-          s->fmax[j] = Fn;
-          s->fmax_nx[j] = -nx, s->fmax_ny[j] = -ny, s->fmax_nz[j] = -nz;
-          s->fmax_partner[j] = i;
+        s->fx[i] += F[0], s->fy[i] += F[1], s->fz[i] += F[2];
+        s->fx[j] -= F[0], s->fy[j] -= F[1], s->fz[j] -= F[2];
+        s->ncontact[i]++, s->ncontact[j]++;
+        if (track) {
+          if (Fn > s->fmax[i]) {
+            s->fmax[i] = Fn;
+            s->fmax_nx[i] = nrm[0], s->fmax_ny[i] = nrm[1], s->fmax_nz[i] = nrm[2];
+            s->fmax_partner[i] = j;
+          }
+          if (Fn > s->fmax[j]) {
+            s->fmax[j] = Fn;
+            s->fmax_nx[j] = -nrm[0], s->fmax_ny[j] = -nrm[1], s->fmax_nz[j] = -nrm[2];
+            s->fmax_partner[j] = i;
+          }
         }
       }
+      merge_row(&rw, &e_el, &sum_fc, &max_fc, &max_ov, &sum_ov, &nc);
     }
   }
   /* walls: O(N), no list needed */

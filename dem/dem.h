@@ -66,6 +66,8 @@ typedef struct {
   /* breakage (DESIGN.md section 2; dem/frm*.c) */
   dem_frm_params breakage;
   char breakage_scheme[PC_STR_MAX]; /* staging for breakage.scheme as read from a config */
+  /* execution (not physics: results are identical for any value) */
+  int threads;               /* OpenMP threads of one scene's step loop (1 = serial), - */
 } dem_params;
 
 /* The reference scene (DESIGN.md section 1, breakage off). */

@@ -102,6 +102,7 @@ const pc_schema dem_schema = {"dem", dem_keys, sizeof dem_keys / sizeof dem_keys
 void dem_params_default(dem_params *p)
 {
   memset(p, 0, sizeof *p);
+  p->threads = 1;
   p->seed = 1;
   p->cell_diameter = 10e-3;
   p->cell_height = 2e-3;

@@ -82,6 +82,16 @@ struct dem_scene {
   double *sort_d;        /* cap: scratch of the spatial sort (dem_particles_sort) */
   long *sort_l;          /* cap: scratch of the spatial sort */
   long sorted_at_build;  /* cnt.nbr_builds at the last spatial sort */
+  long nbr_version;      /* bumped whenever the pair list changes (build, remove, add, sort) */
+  /* threaded pair loop (p.threads > 1; allocated only then): per-pair force
+   * and moment direction, touching flag, the incoming-pair index and per-row
+   * sums (contact.c, pairs_threaded) */
+  double *pf[3], *pm[3];  /* pcap each */
+  unsigned char *ptouch;  /* pcap */
+  long *in_start;         /* cap + 1 */
+  long *in_k;             /* pcap */
+  void *row_sums;         /* cap rows of 5 doubles and a long */
+  long in_version;        /* nbr_version the incoming index was built for */
 
   /* ---- walls ---- */
   double Rc;             /* cylinder radius, m */
@@ -141,6 +151,9 @@ void dem_particles_remove(dem_scene *s, long i);
 void dem_particles_sort(dem_scene *s);
 #define DEM_SORT_EVERY 8
 #define DEM_SORT_MIN_N 2048
+/* Scenes smaller than this run the pair loop serially whatever p.threads. */
+#define DEM_THREAD_MIN_N 4096
+#define DEM_ROW_SUMS_BYTES 48
 /* Recompute mass/inertia of particle i from its radius (after a radius change). */
 void dem_particle_set_radius(dem_scene *s, long i, double radius);
 /* Recompute r_min/r_max and the critical step (and dt when automatic);

@@ -33,6 +33,14 @@ static pc_status grow_pairs(dem_scene *s, long need)
   }
   GROW(s->dn, double, old, nc);
   GROW(s->dn2, double, old, nc);
+  if (s->p.threads > 1) {
+    for (int c = 0; c < 3; c++) {
+      GROW(s->pf[c], double, old, nc);
+      GROW(s->pm[c], double, old, nc);
+    }
+    GROW(s->ptouch, unsigned char, old, nc);
+    GROW(s->in_k, long, old, nc);
+  }
   GROW(s->fn, double, old, nc);
   GROW(s->fn2, double, old, nc);
   s->pcap = nc;
@@ -58,6 +66,11 @@ pc_status dem_particles_reserve(dem_scene *s, long need)
     GROW(s->pcell, long, old, nc);
     GROW(s->sort_d, double, old, nc);
     GROW(s->sort_l, long, old, nc);
+    if (s->p.threads > 1) {
+      GROW(s->in_start, long, old + 1, nc + 1);
+      s->row_sums = pc_realloc(s->ctx, s->row_sums, (size_t)old * DEM_ROW_SUMS_BYTES, (size_t)nc * DEM_ROW_SUMS_BYTES);
+      if (!s->row_sums) return PC_ERR_NOMEM;
+    }
     GROW(s->nbr_start, long, old + 1, nc + 1);
     GROW(s->nbr_start2, long, old + 1, nc + 1);
     if (old == 0) s->nbr_start[0] = s->nbr_start2[0] = 0;
@@ -117,6 +130,7 @@ pc_status dem_particles_add(dem_scene *s, const double pos[3], const double vel[
     s->strength[i] = NAN;
   }
   s->n++;
+  s->nbr_version++;
   s->nbr_start[s->n] = s->nbr_start[s->n - 1]; /* empty row until the forced rebuild */
   s->nbr_dirty = 1;
   s->f_valid = 0;
@@ -240,6 +254,7 @@ void dem_particles_sort(dem_scene *s)
    * follows refills them */
   s->nbr_dirty = 1;
   s->f_valid = 0;
+  s->nbr_version++;
 }
 
 void dem_particles_remove(dem_scene *s, long i)
@@ -286,6 +301,7 @@ void dem_particles_remove(dem_scene *s, long i)
   td = s->dn, s->dn = s->dn2, s->dn2 = td;
   td = s->fn, s->fn = s->fn2, s->fn2 = td;
   s->npairs = s->nbr_start[n_new];
+  s->nbr_version++;
 
   if (i != last) {
     double *dv[] = {s->x, s->y, s->z, s->vx, s->vy, s->vz, s->wx, s->wy, s->wz, s->fx, s->fy, s->fz,
@@ -416,6 +432,14 @@ void dem_scene_destroy(dem_scene **sp)
   pc_free(ctx, s->pcell, c * sizeof(long));
   pc_free(ctx, s->sort_d, c * sizeof(double));
   pc_free(ctx, s->sort_l, c * sizeof(long));
+  pc_free(ctx, s->in_start, s->in_start ? (c + 1) * sizeof(long) : 0);
+  pc_free(ctx, s->row_sums, c * DEM_ROW_SUMS_BYTES);
+  for (int k = 0; k < 3; k++) {
+    pc_free(ctx, s->pf[k], pc * sizeof(double));
+    pc_free(ctx, s->pm[k], pc * sizeof(double));
+  }
+  pc_free(ctx, s->ptouch, pc);
+  pc_free(ctx, s->in_k, pc * sizeof(long));
   pc_free(ctx, s->nbr_start, (c + 1) * sizeof(long));
   pc_free(ctx, s->nbr_start2, (c + 1) * sizeof(long));
   pc_free(ctx, s->nbr_j, pc * sizeof(long));

@@ -5,6 +5,9 @@
 #include <math.h>
 
 #include "dem_internal.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 /* PFC local damping: each component of the force is reduced by alpha |F|
  * against the velocity, F - alpha |F| sign(v). Inner kernel, branch-free:
@@ -29,16 +32,150 @@ static void kick_component(long n, double h, double a, double *restrict v, const
     for (long i = 0; i < n; i++) v[i] += f[i] * (inv[i] * h);
 }
 
-static void kick(dem_scene *s, double h)
+static void drift_component(long n, double dt, double *restrict x, const double *restrict v)
+{
+  for (long i = 0; i < n; i++) x[i] += v[i] * dt;
+}
+
+/* The calling thread's contiguous share of 0..n-1 (the whole range outside
+ * a parallel region). One region per kick or drift, each thread running the
+ * vectorised component kernels on its own slice. */
+static void my_slice(long n, long *lo, long *hi)
+{
+#ifdef _OPENMP
+  long t = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+  long t = 0, nt = 1;
+#endif
+  *lo = n * t / nt;
+  *hi = n * (t + 1) / nt;
+}
+
+static int step_threads(const dem_scene *s)
+{
+  return s->p.threads > 1 && s->n >= DEM_THREAD_MIN_N ? s->p.threads : 1;
+}
+
+static void kick_slice(dem_scene *s, double h, long lo, long hi)
 {
   const double a = s->alpha;
-  const long n = s->n;
-  kick_component(n, h, a, s->vx, s->fx, s->im);
-  kick_component(n, h, a, s->vy, s->fy, s->im);
-  kick_component(n, h, a, s->vz, s->fz, s->im);
-  kick_component(n, h, a, s->wx, s->tx, s->iI);
-  kick_component(n, h, a, s->wy, s->ty, s->iI);
-  kick_component(n, h, a, s->wz, s->tz, s->iI);
+  long m = hi - lo;
+  kick_component(m, h, a, s->vx + lo, s->fx + lo, s->im + lo);
+  kick_component(m, h, a, s->vy + lo, s->fy + lo, s->im + lo);
+  kick_component(m, h, a, s->vz + lo, s->fz + lo, s->im + lo);
+  kick_component(m, h, a, s->wx + lo, s->tx + lo, s->iI + lo);
+  kick_component(m, h, a, s->wy + lo, s->ty + lo, s->iI + lo);
+  kick_component(m, h, a, s->wz + lo, s->tz + lo, s->iI + lo);
+}
+
+/* Serial scenes never enter a parallel region (even a one-thread region
+ * costs about a microsecond, a quarter of a 455-particle step's kick). */
+static void kick(dem_scene *s, double h)
+{
+  const int nth = step_threads(s);
+  if (nth == 1) {
+    kick_slice(s, h, 0, s->n);
+    return;
+  }
+#pragma omp parallel num_threads(nth)
+  {
+    long lo, hi;
+    my_slice(s->n, &lo, &hi);
+    kick_slice(s, h, lo, hi);
+  }
+}
+
+static void drift_slice(dem_scene *s, double dt, long lo, long hi)
+{
+  drift_component(hi - lo, dt, s->x + lo, s->vx + lo);
+  drift_component(hi - lo, dt, s->y + lo, s->vy + lo);
+  drift_component(hi - lo, dt, s->z + lo, s->vz + lo);
+}
+
+static void drift(dem_scene *s, double dt)
+{
+  const int nth = step_threads(s);
+  if (nth == 1) {
+    drift_slice(s, dt, 0, s->n);
+    return;
+  }
+#pragma omp parallel num_threads(nth)
+  {
+    long lo, hi;
+    my_slice(s->n, &lo, &hi);
+    drift_slice(s, dt, lo, hi);
+  }
+}
+
+/* The second half-kick of one step, the first of the next and the drift, in
+ * one pass (dem_steps): the same operations per element as kick, kick,
+ * drift in turn, so the same results bit for bit, with one read of v, f,
+ * 1/m and x instead of three. */
+static void kkd_component(long n, double h, double a, double dt, double *restrict v, const double *restrict f,
+                          const double *restrict inv, double *restrict x)
+{
+  if (a > 0)
+    for (long i = 0; i < n; i++) {
+      double m = inv[i] * h, fi = f[i], vi = v[i];
+      vi += damp(fi, vi, a) * m;
+      vi += damp(fi, vi, a) * m;
+      v[i] = vi;
+      x[i] += vi * dt;
+    }
+  else
+    for (long i = 0; i < n; i++) {
+      double m = inv[i] * h, fi = f[i], vi = v[i];
+      vi += fi * m;
+      vi += fi * m;
+      v[i] = vi;
+      x[i] += vi * dt;
+    }
+}
+
+static void kk_component(long n, double h, double a, double *restrict v, const double *restrict f,
+                         const double *restrict inv)
+{
+  if (a > 0)
+    for (long i = 0; i < n; i++) {
+      double m = inv[i] * h, fi = f[i], vi = v[i];
+      vi += damp(fi, vi, a) * m;
+      vi += damp(fi, vi, a) * m;
+      v[i] = vi;
+    }
+  else
+    for (long i = 0; i < n; i++) {
+      double m = inv[i] * h, fi = f[i], vi = v[i];
+      vi += fi * m;
+      vi += fi * m;
+      v[i] = vi;
+    }
+}
+
+static void kkd_slice(dem_scene *s, double h, double dt, long lo, long hi)
+{
+  const double a = s->alpha;
+  long m = hi - lo;
+  kkd_component(m, h, a, dt, s->vx + lo, s->fx + lo, s->im + lo, s->x + lo);
+  kkd_component(m, h, a, dt, s->vy + lo, s->fy + lo, s->im + lo, s->y + lo);
+  kkd_component(m, h, a, dt, s->vz + lo, s->fz + lo, s->im + lo, s->z + lo);
+  kk_component(m, h, a, s->wx + lo, s->tx + lo, s->iI + lo);
+  kk_component(m, h, a, s->wy + lo, s->ty + lo, s->iI + lo);
+  kk_component(m, h, a, s->wz + lo, s->tz + lo, s->iI + lo);
+}
+
+static void kick_kick_drift(dem_scene *s, double h, double dt)
+{
+  const int nth = step_threads(s);
+  if (nth == 1) {
+    kkd_slice(s, h, dt, 0, s->n);
+    return;
+  }
+#pragma omp parallel num_threads(nth)
+  {
+    long lo, hi;
+    my_slice(s->n, &lo, &hi);
+    kkd_slice(s, h, dt, lo, hi);
+  }
 }
 
 pc_status dem_step(dem_scene *s)
@@ -52,11 +189,7 @@ pc_status dem_step(dem_scene *s)
   const double dt = s->dt;
   pc_timer_start(&s->cnt.integrate);
   kick(s, 0.5 * dt);
-  for (long i = 0; i < s->n; i++) {
-    s->x[i] += s->vx[i] * dt;
-    s->y[i] += s->vy[i] * dt;
-    s->z[i] += s->vz[i] * dt;
-  }
+  drift(s, dt);
   s->zp += s->vp * dt;
   pc_timer_stop(&s->cnt.integrate);
 
@@ -83,7 +216,48 @@ pc_status dem_step(dem_scene *s)
 
 pc_status dem_steps(dem_scene *s, long n)
 {
-  for (long k = 0; k < n; k++) PC_TRY(dem_step(s));
+  /* n dem_step calls, with each step's closing half-kick fused with the next
+   * step's opening half-kick and drift (kick_kick_drift): same results, less
+   * memory traffic. The state between calls is the same as dem_step's. */
+  if (n <= 1) return n == 1 ? dem_step(s) : PC_OK;
+  if (!s->f_valid) {
+    pc_timer_start(&s->cnt.detect);
+    PC_TRY(dem_neighbors_update(s));
+    pc_timer_stop(&s->cnt.detect);
+    dem_forces(s);
+  }
+  const double dt = s->dt;
+  pc_timer_start(&s->cnt.integrate);
+  kick(s, 0.5 * dt);
+  drift(s, dt);
+  s->zp += s->vp * dt;
+  pc_timer_stop(&s->cnt.integrate);
+  for (long k = 0; k < n; k++) {
+    pc_timer_start(&s->cnt.detect);
+    pc_status st = dem_neighbors_update(s);
+    pc_timer_stop(&s->cnt.detect);
+    if (st != PC_OK) return st;
+
+    pc_timer_start(&s->cnt.force);
+    dem_forces(s);
+    pc_timer_stop(&s->cnt.force);
+
+    s->time += dt;
+    s->cnt.steps++;
+    int bad = !isfinite(s->wall_f[DEM_WALL_PLATEN]) || !isfinite(s->e_elastic);
+    pc_timer_start(&s->cnt.integrate);
+    if (k == n - 1 || bad) {
+      kick(s, 0.5 * dt);
+    } else {
+      kick_kick_drift(s, 0.5 * dt, dt);
+      s->zp += s->vp * dt;
+    }
+    pc_timer_stop(&s->cnt.integrate);
+    if (bad)
+      return pc_raise(s->ctx, PC_ERR_UNSTABLE,
+                      "the DEM state became non-finite at step %ld (dt %.3g s, critical %.3g s)", s->cnt.steps, s->dt,
+                      s->dt_crit);
+  }
   return PC_OK;
 }
 
