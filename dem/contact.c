@@ -517,14 +517,17 @@ static inline __attribute__((always_inline)) void force_loop(dem_scene *s, const
   }
   /* walls: O(N), no list needed */
   const double Rc = s->Rc, zp = s->zp, vp = s->vp;
+  /* frictionless walls (the reference scene) never read their history: no
+   * need to clear it for every particle off a wall, nine stores each step */
+  const int wfric = s->p.wall_friction > 0;
   for (long i = 0; i < n; i++) {
     double r = s->r[i], z = s->z[i];
     double d = r - z;
     if (d > 0) wall_contact(s, i, DEM_WALL_BOTTOM, 0, 0, -1, d, 0, track, &e_el, &sum_w), nwc++;
     d = z + r - zp;
     if (d > 0) wall_contact(s, i, DEM_WALL_PLATEN, 0, 0, 1, d, vp, track, &e_el, &sum_w), nwc++;
-    else s->wft[DEM_WALL_PLATEN][0][i] = s->wft[DEM_WALL_PLATEN][1][i] = s->wft[DEM_WALL_PLATEN][2][i] = 0;
-    if (r - z <= 0) s->wft[DEM_WALL_BOTTOM][0][i] = s->wft[DEM_WALL_BOTTOM][1][i] = s->wft[DEM_WALL_BOTTOM][2][i] = 0;
+    else if (wfric) s->wft[DEM_WALL_PLATEN][0][i] = s->wft[DEM_WALL_PLATEN][1][i] = s->wft[DEM_WALL_PLATEN][2][i] = 0;
+    if (wfric && r - z <= 0) s->wft[DEM_WALL_BOTTOM][0][i] = s->wft[DEM_WALL_BOTTOM][1][i] = s->wft[DEM_WALL_BOTTOM][2][i] = 0;
     double rho2 = s->x[i] * s->x[i] + s->y[i] * s->y[i];
     double lim = Rc - r;
     if (rho2 > lim * lim) {
@@ -532,7 +535,7 @@ static inline __attribute__((always_inline)) void force_loop(dem_scene *s, const
       d = rho + r - Rc;
       double nx = rho > 0 ? s->x[i] / rho : 1, ny = rho > 0 ? s->y[i] / rho : 0;
       wall_contact(s, i, DEM_WALL_SIDE, nx, ny, 0, d, 0, track, &e_el, &sum_w), nwc++;
-    } else {
+    } else if (wfric) {
       s->wft[DEM_WALL_SIDE][0][i] = s->wft[DEM_WALL_SIDE][1][i] = s->wft[DEM_WALL_SIDE][2][i] = 0;
     }
   }
