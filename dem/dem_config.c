@@ -157,48 +157,100 @@ long dem_params_count(const dem_params *p)
   return lround(vs / (DEM_PI * d * d * d / 6.0));
 }
 
-/* The reasons are worded for the user who wrote the config. */
-static int check_reason(const dem_params *p, char *why, size_t n)
+/* Critical time step of the scene's smallest possible particle, from the
+ * parameters alone (the same Rayleigh and linear-wall steps as
+ * dem_critical_step in scene.c, at the smallest radius the size spread allows
+ * and the lighter of the preparation and loading densities), s. */
+static double dem_params_critical_step(const dem_params *p)
 {
+  double rmin = 0.5 * p->particle_diameter * (1.0 - p->size_spread);
+  double rho = p->particle_density * (p->density_scaling < 1.0 ? p->density_scaling : 1.0);
+  double G = p->youngs_modulus / (2.0 * (1.0 + p->poisson_ratio));
+  double tr = DEM_PI * rmin * sqrt(rho / G) / (0.1631 * p->poisson_ratio + 0.8766);
+  double m = rho * 4.0 / 3.0 * DEM_PI * rmin * rmin * rmin;
+  double kn = DEM_PI * p->wall_stiffness * rmin, ks = DEM_PI * p->wall_shear_stiffness * rmin;
+  double tw = kn > 0 ? 2.0 * sqrt(m / kn) : INFINITY;
+  if (ks > 0 && p->wall_friction > 0) {
+    double twr = 2.0 * sqrt(0.4 * m / ks);
+    if (twr < tw) tw = twr;
+  }
+  return tr < tw ? tr : tw;
+}
+
+/* Every physically impossible combination, each with the key it is reported
+ * at and a reason worded for the user who wrote the config. Returns how many
+ * were found (at most max). */
+typedef struct {
+  const char *key;
+  char why[512];
+} dem_reason;
+
+static int check_reasons(const dem_params *p, dem_reason *r, int max)
+{
+  int k = 0;
+#define REASON(keyname, ...)                                                                                       \
+  do {                                                                                                              \
+    if (k < max) {                                                                                                  \
+      r[k].key = (keyname);                                                                                         \
+      snprintf(r[k].why, sizeof r[k].why, __VA_ARGS__);                                                             \
+      k++;                                                                                                          \
+    }                                                                                                               \
+  } while (0)
   double d = p->particle_diameter * (1.0 + p->size_spread);
-  if (d >= p->cell_diameter)
-    return snprintf(why, n, "particles (largest diameter %g m) do not fit in the cell (diameter %g m)", d,
-                    p->cell_diameter),
-           1;
-  if (d >= p->cell_height)
-    return snprintf(why, n, "particles (largest diameter %g m) are not smaller than the pack height %g m", d,
-                    p->cell_height),
-           1;
+  int fits = 1;
+  if (d >= p->cell_diameter) {
+    REASON("particles", "particles (largest diameter %g m) do not fit in the cell (diameter %g m)", d, p->cell_diameter);
+    fits = 0;
+  }
+  if (d >= p->cell_height) {
+    REASON("particles", "particles (largest diameter %g m) are not smaller than the pack height %g m", d,
+           p->cell_height);
+    fits = 0;
+  }
   /* Densest sphere packing is 0.7405 (e = 0.35); random packs with walls are looser. */
-  if (p->void_ratio < 0.35)
-    return snprintf(why, n, "void ratio %g is below what any sphere packing reaches (0.35)", p->void_ratio), 1;
+  if (p->void_ratio < 0.35) REASON("particles", "void ratio %g is below what any sphere packing reaches (0.35)", p->void_ratio);
   long N = dem_params_count(p);
-  if (N < 2) return snprintf(why, n, "the cell holds fewer than 2 particles (N = %ld)", N), 1;
-  if (p->particle_count > 0) {
+  if (fits && N < 2) REASON("particles", "the cell holds fewer than 2 particles (N = %ld)", N);
+  if (fits && p->particle_count > 0) { /* moot when they do not fit at all */
     double R = 0.5 * p->cell_diameter, dm = p->particle_diameter;
     double e = DEM_PI * R * R * p->cell_height / (N * DEM_PI * dm * dm * dm / 6.0) - 1.0;
     if (e < 0.35)
-      return snprintf(why, n, "%ld particles of %g m in the cell give a void ratio %.3g below any packing", N,
-                      dm, e),
-             1;
+      REASON("particles", "%ld particles of %g m in the cell give a void ratio %.3g below any packing", N, dm, e);
   }
   if (p->breakage.enabled) {
     if (!dem_frm_scheme_find(p->breakage.scheme))
-      return snprintf(why, n, "unknown breakage scheme '%s' (allowed: %s)", p->breakage.scheme,
-                      dem_frm_scheme_names()),
-             1;
+      REASON("breakage.scheme", "unknown breakage scheme '%s' (allowed: %s)", p->breakage.scheme,
+             dem_frm_scheme_names());
     if (p->breakage.min_diameter >= p->particle_diameter * (1.0 - p->size_spread))
-      return snprintf(why, n, "breakage.min_diameter %g m is not below the particle diameter: nothing could break",
-                      p->breakage.min_diameter),
-             1;
+      REASON("breakage.min_diameter",
+             "breakage.min_diameter %g m is not below the particle diameter: nothing could break",
+             p->breakage.min_diameter);
   }
-  return 0;
+  /* A fixed step above the stability limit blows up (docs/reliability.md). */
+  double dtc = dem_params_critical_step(p);
+  if (p->time_step > 0 && isfinite(dtc) && p->time_step > dtc)
+    REASON("time.step",
+           "%g s is above the critical time step %.3g s of these particles (Rayleigh and wall steps at the smallest "
+           "radius %g m; allowed: (0, %.3g] s, or 0 s for automatic)",
+           p->time_step, dtc, 0.5 * p->particle_diameter * (1.0 - p->size_spread), dtc);
+  /* No pack is stiffer than a solid block of its material: in confined
+   * compression that block carries M * strain, M = E(1-nu)/((1+nu)(1-2nu)). */
+  double nu = p->poisson_ratio;
+  double M = p->youngs_modulus * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
+  if (M * p->max_strain < p->target_stress)
+    REASON("loading.target_stress",
+           "%g Pa cannot be reached within loading.max_strain %g: even a solid block of the particle material "
+           "(constrained modulus %.3g Pa) carries only %.3g Pa at that strain; raise loading.max_strain or lower the "
+           "target",
+           p->target_stress, p->max_strain, M, M * p->max_strain);
+#undef REASON
+  return k;
 }
 
 pc_status dem_params_check(pc_ctx *ctx, const dem_params *p)
 {
-  char why[512];
-  if (check_reason(p, why, sizeof why)) return pc_raise(ctx, PC_ERR_INVALID, "%s", why);
+  dem_reason r[1];
+  if (check_reasons(p, r, 1)) return pc_raise(ctx, PC_ERR_INVALID, "%s", r[0].why);
   return PC_OK;
 }
 
@@ -219,12 +271,14 @@ pc_status dem_params_from_config(pc_cfg *cfg, dem_params *p)
                  p->breakage.scheme, dem_frm_scheme_names());
     return PC_ERR_CONFIG;
   }
-  char why[512];
-  if (check_reason(p, why, sizeof why)) {
-    pc_cfg_error(cfg, NULL, "particles", "impossible scene: %s", why);
-    return PC_ERR_CONFIG;
+  dem_reason r[12];
+  int nr = check_reasons(p, r, 12);
+  for (int i = 0; i < nr; i++) {
+    /* at the key's own line when the file (or --set) has it */
+    const pc_node *at = strcmp(r[i].key, "particles") == 0 ? NULL : pc_cfg_get(cfg, NULL, r[i].key);
+    pc_cfg_error(cfg, at, r[i].key, "impossible scene: %s", r[i].why);
   }
-  return PC_OK;
+  return nr ? PC_ERR_CONFIG : PC_OK;
 }
 
 pc_status dem_cfg_check(pc_cfg *cfg)

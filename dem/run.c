@@ -223,6 +223,121 @@ static int cmp_double(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
+/* ---- Blow-up detection (docs/reliability.md) ----
+ * A numerical instability shows as a non-finite state, a particle whose centre
+ * has passed a wall (it left the cell), a pair overlapping by more than a
+ * quarter of its radius sum (a Hertz contact is far outside its validity at a
+ * few percent), or kinetic energy beyond what the platen's work and the
+ * starting energy can supply (damping only removes energy; breakage releases
+ * stored elastic energy, which the same budget covers). The scan is O(N) and
+ * runs every BLOWUP_EVERY steps and at each record, so a run stops within a
+ * record interval of going wrong, with what, where and the likely cause. */
+enum { BLOWUP_EVERY = 64 };
+#define BLOWUP_OVERLAP 0.25 /* overlap / (r_i + r_j) no contact law here is meant for */
+#define BLOWUP_ENERGY 10.0  /* margin on the energy budget (fragment insertion, round-off) */
+
+typedef struct {
+  double budget; /* J: energy at the start of loading + platen work since */
+} blowup_guard;
+
+/* What is wrong with the state, or 0 when nothing is. */
+static int blowup_find(const dem_scene *s, const blowup_guard *g, char *what, size_t n)
+{
+  for (long i = 0; i < s->n; i++) {
+    double v[9] = {s->x[i], s->y[i], s->z[i], s->vx[i], s->vy[i], s->vz[i], s->wx[i], s->wy[i], s->wz[i]};
+    for (int c = 0; c < 9; c++)
+      if (!isfinite(v[c]))
+        return snprintf(what, n, "particle id %ld has a non-finite %s", s->id[i],
+                        c < 3 ? "position" : (c < 6 ? "velocity" : "angular velocity")),
+               1;
+  }
+  for (long i = 0; i < s->n; i++) {
+    double rad = sqrt(s->x[i] * s->x[i] + s->y[i] * s->y[i]);
+    const char *wall = s->z[i] < 0 ? "base" : (s->z[i] > s->zp ? "platen" : (rad > s->Rc ? "side wall" : NULL));
+    if (wall)
+      return snprintf(what, n,
+                      "particle id %ld (radius %.3g m) left the cell through the %s (centre at r = %.4g m, z = %.4g m; "
+                      "cell radius %.4g m, platen at %.4g m; speed %.3g m/s)",
+                      s->id[i], s->r[i], wall, rad, s->z[i], s->Rc, s->zp,
+                      sqrt(s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i] + s->vz[i] * s->vz[i])),
+             1;
+  }
+  if (s->max_overlap > BLOWUP_OVERLAP) {
+    long bi = -1, bj = -1;
+    double worst = 0;
+    for (long i = 0; i < s->n; i++)
+      for (long k = s->nbr_start[i]; k < s->nbr_start[i + 1]; k++) {
+        long j = s->nbr_j[k];
+        double o = s->dn[k] / (s->r[i] + s->r[j]);
+        if (o > worst) worst = o, bi = i, bj = j;
+      }
+    if (bi >= 0)
+      return snprintf(what, n, "particles id %ld and id %ld overlap by %.3g of their radius sum (bound %.2g)",
+                      s->id[bi], s->id[bj], worst, BLOWUP_OVERLAP),
+             1;
+    return snprintf(what, n, "a particle pair overlaps by %.3g of its radius sum (bound %.2g)", s->max_overlap,
+                    BLOWUP_OVERLAP),
+           1;
+  }
+  if (g) {
+    double ke = dem_kinetic_energy(s);
+    if (ke > BLOWUP_ENERGY * g->budget) {
+      long fi = 0;
+      double fe = -1;
+      for (long i = 0; i < s->n; i++) {
+        double e = s->m[i] * (s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i] + s->vz[i] * s->vz[i]);
+        if (e > fe) fe = e, fi = i;
+      }
+      return snprintf(what, n,
+                      "kinetic energy %.3g J exceeds %.0fx the energy the run was given (%.3g J: start plus platen "
+                      "work); fastest particle id %ld at %.3g m/s",
+                      ke, BLOWUP_ENERGY, g->budget, s->n ? s->id[fi] : -1L,
+                      s->n ? sqrt(s->vx[fi] * s->vx[fi] + s->vy[fi] * s->vy[fi] + s->vz[fi] * s->vz[fi]) : 0.0),
+             1;
+    }
+  }
+  return 0;
+}
+
+/* The likely cause, for the message. */
+static void blowup_cause(const dem_scene *s, char *why, size_t n)
+{
+  const dem_params *p = &s->p;
+  double rmin = s->r_min > 0 ? s->r_min : 0.5 * p->particle_diameter;
+  if (p->time_step > 0 && s->dt > s->dt_crit)
+    snprintf(why, n,
+             "the fixed time.step %.3g s is above the critical step %.3g s of the smallest particle now (radius %.3g m%s); "
+             "leave time.step at 0 s (automatic)",
+             s->dt, s->dt_crit, rmin, s->broken > 0 ? ", a fragment" : "");
+  else if (s->dt > 0.5 * s->dt_crit)
+    snprintf(why, n, "the time step %.3g s is %.2g of the critical step %.3g s; lower time.safety_factor or time.step",
+             s->dt, s->dt / s->dt_crit, s->dt_crit);
+  else if (fabs(s->vp) * s->dt > 0.01 * rmin)
+    snprintf(why, n,
+             "loading.velocity %.3g m/s moves the platen %.2g of the smallest radius per step; lower it (or the time "
+             "step)",
+             fabs(s->vp), fabs(s->vp) * s->dt / rmin);
+  else
+    snprintf(why, n,
+             "contact stiffness: E %.3g Pa and wall stiffness %.3g Pa with time step %.3g s (critical %.3g s); "
+             "try a smaller time.safety_factor",
+             p->youngs_modulus, p->wall_stiffness, s->dt, s->dt_crit);
+}
+
+/* Raise PC_ERR_UNSTABLE with what, where and the likely cause; `what` may be
+ * NULL (then the state is scanned, and the engine's own message kept if the
+ * scan finds nothing more precise). */
+static pc_status blowup_raise(dem_scene *s, const char *stage, double strain, const char *what)
+{
+  char found[600], why[400];
+  if (!what) what = blowup_find(s, NULL, found, sizeof found) ? found : s->ctx->msg;
+  char w[PC_MSG_MAX];
+  snprintf(w, sizeof w, "%s", what); /* what may be ctx->msg itself */
+  blowup_cause(s, why, sizeof why);
+  return pc_raise(s->ctx, PC_ERR_UNSTABLE, "numerical blow-up during %s at step %ld (strain %.5f): %s; likely cause: %s",
+                  stage, s->cnt.steps, strain, w, why);
+}
+
 /* Loading: the platen moves down until the target stress or strain. */
 static pc_status load(dem_scene *s, records *rec, pc_store *st, const char *group, dem_progress_fn cb, void *ud,
                       double wall0, dem_summary *sum)
@@ -239,10 +354,24 @@ static pc_status load(dem_scene *s, records *rec, pc_store *st, const char *grou
   s->vp = -p->loading_velocity;
   double next_rec = p->strain_increment;
   record_row(s, rec);
+  blowup_guard guard = {dem_kinetic_energy(s) + s->e_elastic};
+  {
+    double mg = 0; /* potential energy the pack could release falling to the base */
+    for (long i = 0; i < s->n; i++) mg += s->m[i] * s->g * s->zp;
+    guard.budget += mg;
+  }
   long k = 0;
   for (;;) {
-    PC_TRY(dem_step(s));
+    pc_status st_step = dem_step(s);
+    if (st_step == PC_ERR_UNSTABLE) return blowup_raise(s, "loading", (rec->h0 - s->zp) / rec->h0, NULL);
+    if (st_step != PC_OK) return st_step;
+    guard.budget += fabs(s->wall_f[DEM_WALL_PLATEN] * s->vp) * s->dt;
     k++;
+    if (k % BLOWUP_EVERY == 0) {
+      char what[600];
+      if (blowup_find(s, &guard, what, sizeof what))
+        return blowup_raise(s, "loading", (rec->h0 - s->zp) / rec->h0, what);
+    }
     if (brk && k % check_every == 0) {
       int nb = 0;
       PC_TRY(dem_frm_check(s, &nb));
@@ -259,6 +388,8 @@ static pc_status load(dem_scene *s, records *rec, pc_store *st, const char *grou
       next_snap++;
     }
     if (strain >= next_rec || done) {
+      char what[600];
+      if (blowup_find(s, &guard, what, sizeof what)) return blowup_raise(s, "loading", strain, what);
       record_row(s, rec);
       while (next_rec <= strain) next_rec += p->strain_increment;
       if (cb && cb(ud, "loading", strain, sp, p->target_stress, pc_now() - wall0))
@@ -300,6 +431,7 @@ static pc_status run_core(pc_ctx *ctx, const dem_params *p, pc_store *st, const 
     goto out;
   }
   r = dem_pack_prepare(s, &pk);
+  if (r == PC_ERR_UNSTABLE) r = blowup_raise(s, "pack preparation", 0.0, NULL);
   sum->steps_prep = s->cnt.steps;
   sum->e0 = pk.e0;
   sum->h0 = pk.h0;

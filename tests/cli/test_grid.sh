@@ -144,12 +144,13 @@ sed -i 's/particles.diameter: \[0.55 mm, 0.6 mm\]/particles.diameter: [0.55 mm, 
 "$P" grid "$G" -o "$T/j1.h5" -j 2 >/dev/null 2>"$T/changed.err"
 if [ $? -eq 0 ] && grep -q "2 already in .*2 to run" "$T/changed.err"; then ok; else bad "changed-axis"; cat "$T/changed.err"; fi
 
-# 5. a failing point (a fixed time step far above the critical one) is recorded; the others finish
+# 5. a failing point (a void ratio this cell cannot hold: the pack fails at run time) is recorded;
+#    the others finish. (A fixed time step above the critical one is refused before any point runs.)
 cat >"$T/fail-grid.yaml" <<EOF
 kind: grid
 base: tiny-grid-base.yaml
 axes:
-  time.step: [0 s, 1e-5 s]
+  particles.void_ratio: [1.05, 3]
 EOF
 "$P" grid "$T/fail-grid.yaml" -o "$T/fail.h5" -j 2 >"$T/fail.out" 2>"$T/fail.err"
 rc=$?

@@ -76,8 +76,9 @@ else
   bad "grid-sigint: the runner ended (rc $?) before a point was complete: $(tail -2 "$T/g1.err" | tr '\n' '|')"
 fi
 
-# 2. dem: SIGTERM while loading (slow platen); the .partial keeps the records, marked incomplete
-"$P" dem "$T/tiny-dem.yaml" -o "$T/d.h5" --set "loading.velocity=0.002 m/s" >/dev/null 2>"$T/d.err" &
+# 2. dem: SIGTERM while loading (a platen slow enough that the run lasts minutes: killed at the first
+#    loading progress line, about 5 s in); the .partial keeps the records, marked incomplete
+"$P" dem "$T/tiny-dem.yaml" -o "$T/d.h5" --set "loading.velocity=0.0002 m/s" >/dev/null 2>"$T/d.err" &
 pid=$!
 pids+=("$pid")
 for _ in $(seq 1 600); do
