@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -351,6 +352,29 @@ pc_status dem_grid_writer_put(dem_grid_writer *w, const dem_grid_result *res, co
   pc_ctx *ctx = w->ctx;
   char grp[64];
   snprintf(grp, sizeof grp, "/points/%s", pt->name);
+  /* HDF5 1.10 does not journal: ENOSPC in the middle of a point's write left
+   * a store that h5dump and the next run could not read (measured on a 300 KiB
+   * tmpfs). Refuse the write up front when the disk has clearly too little
+   * room (twice the point's file plus 256 KiB of metadata), so that a full disk
+   * loses nothing finished and the store stays resumable. */
+  if (res->has_file) {
+    struct stat sb;
+    struct statvfs fs;
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", pc_store_path(st));
+    char *slash = strrchr(dir, '/');
+    if (slash) *slash = '\0';
+    else snprintf(dir, sizeof dir, ".");
+    if (stat(tmp_path, &sb) == 0 && statvfs(dir[0] ? dir : "/", &fs) == 0) {
+      unsigned long long avail = (unsigned long long)fs.f_bavail * fs.f_frsize;
+      unsigned long long need = 2ULL * (unsigned long long)sb.st_size + 256ULL * 1024;
+      if (avail < need)
+        return pc_raise(ctx, PC_ERR_DISK_FULL,
+                        "%s: no space left on device for point %s (%llu bytes free, about %llu needed); nothing "
+                        "of it was written, the finished points are intact: free space and rerun",
+                        pc_store_path(st), pt->name, avail, need);
+    }
+  }
   if (pc_store_exists(st, grp)) PC_TRY(pc_store_unlink(st, grp));
   pc_status s = PC_OK;
   int copied = 0;
