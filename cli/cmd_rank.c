@@ -164,6 +164,7 @@ static int run_rank(pc_cli_env *env, void *vopts)
     if (pc_store_create(ctx, o->common.output, &st) != PC_OK ||
         cpl_rank_write(st, "/rank", e, s->ncand, &s->model, &s->rank, name) != PC_OK ||
         pc_store_write_text(st, "/rank/config", pc_cfg_text(cfg)) != PC_OK ||
+        pc_store_attr_str(st, "/", "pc_kind", "rank") != PC_OK ||
         pc_store_attr_str(st, "/", "pc_main_table", "/rank/ranking") != PC_OK ||
         pc_store_write_runinfo(st, "/rank", wall, 0, nfail ? "complete with failed candidates" : "complete") != PC_OK) {
       rc = pc_cli_fail(env, "writing the store");

@@ -93,6 +93,7 @@ static int run_table(pc_cli_env *env, void *vopts)
         cpl_table_write(st, "/table", &s->table, s->cand, s->ncand, cond, perm) != PC_OK ||
         pc_store_attr_str(st, "/table", "response", name) != PC_OK ||
         pc_store_write_text(st, "/table/config", pc_cfg_text(cfg)) != PC_OK ||
+        pc_store_attr_str(st, "/", "pc_kind", "table") != PC_OK ||
         pc_store_attr_str(st, "/", "pc_main_table", "/table/conductivity_t0") != PC_OK ||
         pc_store_write_runinfo(st, "/table", wall, 0, "complete") != PC_OK) {
       rc = pc_cli_fail(env, "writing the store");
