@@ -101,28 +101,39 @@ pc_status pc_study_cfg_check(pc_cfg *cfg)
   return study_resolve(cfg, &p);
 }
 
-/* 1 when the surrogate in sur_path was fitted to exactly the curves (and
- * holdout marks) that a fit of grid_path would now use. */
-static int surrogate_current(pc_cli_env *env, const char *grid_path, const char *sur_path, long holdout_every)
+typedef struct {
+  const char *grid_path, *sur_path;
+} cache_probe;
+
+/* Child body: exit 0 when the surrogate was fitted to exactly the curves (and
+ * holdout marks) that a fit of the grid store would now use, 1 otherwise. */
+static int probe_surrogate_current(pc_cli_env *env, void *arg)
 {
-  if (!file_exists(sur_path) || holdout_every > 1) return 0;
+  const cache_probe *c = arg;
   int current = 0;
-  pc_ctx scratch;
-  pc_ctx_init(&scratch);
   pc_store *g = NULL, *s = NULL;
   sur_dataset *ds = NULL;
   sur_model *m = NULL;
-  if (pc_store_open(&scratch, grid_path, PC_STORE_READ, &g) == PC_OK &&
-      pc_store_open(&scratch, sur_path, PC_STORE_READ, &s) == PC_OK &&
-      sur_dataset_create(&scratch, &ds) == PC_OK && sur_dataset_read_store(ds, g, "/points") == PC_OK &&
-      sur_load(&scratch, s, "/surrogate", &m) == PC_OK)
+  if (pc_store_open(env->ctx, c->grid_path, PC_STORE_READ, &g) == PC_OK &&
+      pc_store_open(env->ctx, c->sur_path, PC_STORE_READ, &s) == PC_OK &&
+      sur_dataset_create(env->ctx, &ds) == PC_OK && sur_dataset_read_store(ds, g, "/points") == PC_OK &&
+      sur_load(env->ctx, s, "/surrogate", &m) == PC_OK)
     current = sur_dataset_ncurves(ds) > 0 && sur_model_inputs_hash(m) == sur_dataset_hash(ds);
   sur_model_destroy(&m);
   sur_dataset_destroy(&ds);
   pc_store_close(&s);
   pc_store_close(&g);
-  (void)env;
-  return current;
+  return current ? 0 : 1;
+}
+
+/* 1 when the stored surrogate can be reused. Read in a child process: a
+ * surrogate file left corrupt by an earlier crash can crash HDF5 itself; then
+ * the message names the file and the stage simply refits over it. */
+static int surrogate_current(pc_cli_env *env, const char *grid_path, const char *sur_path, long holdout_every)
+{
+  if (!file_exists(sur_path) || holdout_every > 1) return 0;
+  cache_probe c = {grid_path, sur_path};
+  return pc_cli_run_isolated(env, sur_path, probe_surrogate_current, &c, 120, 0) == 0;
 }
 
 static int run_stage(pc_cli_env *env, const char *stage, int argc, char **argv)

@@ -35,6 +35,15 @@ grep -q "not refitted" "$T/second.err" && ok || bad "second run refitted the sur
 # identical ranking both times
 diff <(grep -E '^[12] ' "$T/first.out") <(grep -E '^[12] ' "$T/second.out") >/dev/null && ok || bad "ranking changed on a no-op run"
 
+# a surrogate left truncated (an earlier crash) is refitted, not trusted and not fatal
+head -c 3000 "$T/out/surrogate.h5" >"$T/trunc.h5" && mv "$T/trunc.h5" "$T/out/surrogate.h5"
+"$P" study "$S/configs/tiny-study.yaml" -o "$T/out" -j 2 >"$T/third.out" 2>"$T/third.err"
+rc=$?
+[ $rc -eq 0 ] && ok || bad "run over a truncated surrogate exit $rc: $(tail -3 "$T/third.err")"
+grep -q "not refitted" "$T/third.err" && bad "truncated surrogate was reused" || ok
+# the refit is deterministic: the same ranking as the first run (the file's bytes differ by its run times)
+diff <(grep -E '^[12] ' "$T/first.out") <(grep -E '^[12] ' "$T/third.out") >/dev/null && ok || bad "ranking after the refit differs from the first run"
+
 # a study whose configs are broken is refused before anything runs
 printf 'kind: study\ngrid: nonexistent-grid.yaml\nrank: %s/configs/tiny-rank.yaml\n' "$S" >"$T/broken.yaml"
 "$P" study "$T/broken.yaml" -o "$T/out3" >/dev/null 2>"$T/broken.err"
