@@ -107,6 +107,8 @@ typedef struct {
   double t_detect, t_force, t_integrate; /* time split, s */
   double particle_steps_per_s; /* (N x steps) / wall time of stepping, 1/s */
   int failed;                /* 1 when the run stopped on an error */
+  long checkpoints;          /* checkpoints written by this run */
+  long resumed_step;         /* loading step the run resumed at (-1: not resumed) */
 } dem_summary;
 
 /* Progress callback: called after each record row; return non-zero to stop
@@ -128,6 +130,35 @@ void dem_scene_destroy(dem_scene **s);
 pc_status dem_run_to_store(pc_ctx *ctx, const dem_params *p, pc_store *st, const char *group,
                            const char *cfg_text, dem_progress_fn cb, void *cb_ud,
                            dem_summary *summary);
+
+/* Checkpoints and resume (docs/reliability.md). A checkpoint is a store of
+ * its own (pc_kind "dem_checkpoint"): the run group as written so far, the
+ * `carry` paths, and under /checkpoint the whole state of the scene, the FRM
+ * bookkeeping, the records so far and the loading loop's counters. It is
+ * written at the start of loading, every checkpoint_every loading steps and
+ * when the run is interrupted, each time to PATH.partial renamed onto PATH,
+ * so a kill at any moment leaves the previous checkpoint or the new one. */
+typedef struct {
+  long checkpoint_every;       /* loading steps between checkpoints; 0: none */
+  const char *checkpoint_path; /* the checkpoint file */
+  const char *const *carry;    /* more paths of the store copied into each checkpoint and back on resume
+                                  (NULL-terminated; NULL: none) */
+  pc_store *resume;            /* an open checkpoint to continue from (its run group and carry paths are
+                                  copied into st, nothing is prepared again); NULL: a fresh run */
+  /* called after each checkpoint is in place (may be NULL): loading step, strain */
+  void (*on_checkpoint)(void *ud, long step, double strain);
+  void *ud;
+} dem_run_opts;
+
+/* dem_run_to_store with checkpoints and/or a resume (o may be NULL). A
+ * resumed run ends with records, snapshots and breakage tables identical to
+ * the uninterrupted run's. The checkpoint must have been written for the same
+ * resolved parameters (cfg_text, compared with the checkpoint's) and model
+ * version, else PC_ERR_INVALID / PC_ERR_FORMAT say so. */
+pc_status dem_run_to_store_opts(pc_ctx *ctx, const dem_params *p, pc_store *st, const char *group,
+                                const char *cfg_text, dem_progress_fn cb, void *cb_ud, const dem_run_opts *o,
+                                dem_summary *summary);
+#define DEM_CHECKPOINT_KIND "dem_checkpoint"
 
 /* XDMF sidecar for the snapshots of `group` in the store file h5_path: writes
  * xmf_path referring to the datasets by the h5 file's base name (ParaView

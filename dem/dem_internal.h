@@ -154,6 +154,8 @@ void dem_particles_sort(dem_scene *s);
 /* Scenes smaller than this run the pair loop serially whatever p.threads. */
 #define DEM_THREAD_MIN_N 4096
 #define DEM_ROW_SUMS_BYTES 48
+/* Grow the pair list to hold `need` pairs (checkpoint restore). */
+pc_status dem_scene_reserve_pairs(dem_scene *s, long need);
 /* Recompute mass/inertia of particle i from its radius (after a radius change). */
 void dem_particle_set_radius(dem_scene *s, long i, double radius);
 /* Recompute r_min/r_max and the critical step (and dt when automatic);
@@ -199,6 +201,14 @@ typedef struct {
   int attempts;          /* growth attempts (friction ladder), - */
 } dem_pack_info;
 pc_status dem_pack_prepare(dem_scene *s, dem_pack_info *info);
+
+/* ---- checkpoints (checkpoint.c) ---- */
+/* Save the whole state of the scene (particles in their order, pair list with
+ * histories, wall histories, forces of the current state, build positions,
+ * RNG, scalars) under group g, and restore it into a scene created from the
+ * same parameters. The FRM state is dem_frm_save/dem_frm_load (frm.h). */
+pc_status dem_scene_save(const dem_scene *s, pc_store *st, const char *g);
+pc_status dem_scene_load(dem_scene *s, pc_store *st, const char *g);
 
 /* ---- whole run without a store (run.c): tests and thread checks ---- */
 /* *rows: nrows x DEM_NCOLS record rows (allocated through ctx; free with

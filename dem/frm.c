@@ -4,6 +4,7 @@
  * stress series with the mass balance, holds, breakage locations) written to
  * the store. All allocation happens at dem_frm_begin or at breakage events. */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -632,5 +633,123 @@ pc_status dem_frm_write(const dem_scene *s, pc_store *st, const char *group)
   PC_TRY(pc_store_attr_double(st, g, "first_break_stress_Pa", F->st.first_stress));
   PC_TRY(pc_store_attr_double(st, g, "energy_per_event_mean_J", F->st.de_mean));
   PC_TRY(pc_store_attr_double(st, g, "energy_per_event_max_J", F->st.de_max));
+  return PC_OK;
+}
+
+/* ---- checkpoints (docs/reliability.md) ----
+ * The bookkeeping as it stands between two loading steps: no hold is in
+ * progress then (dem_frm_check returns with the platen moving again), so the
+ * tables, counters, the stream of strength draws and the per-particle
+ * strengths are the whole state. The candidate list is scratch of one check. */
+typedef struct {
+  const char *name;
+  size_t off;
+  int is_long;
+} frm_field;
+#define SD(f) {#f, offsetof(struct dem_frm_state, f), 0}
+#define SL(f) {#f, offsetof(struct dem_frm_state, f), 1}
+static const frm_field frm_fields[] = {
+    SD(h0), SD(area), SD(de_sum), SL(round), SL(st.events), SL(st.rounds), SL(st.checks), SL(st.cap_hits),
+    SL(st.hold_cycles), SL(st.fines_removed), SD(st.v_initial), SD(st.v_fines), SD(st.v_solid),
+    SD(st.first_strain), SD(st.first_stress), SD(st.de_mean), SD(st.de_max), SD(st.ubf_last),
+    SD(st.max_mass_err)};
+#undef SD
+#undef SL
+
+pc_status dem_frm_save(const dem_scene *s, pc_store *st, const char *g)
+{
+  const struct dem_frm_state *F = s->frm;
+  if (!F) return PC_OK;
+  char p[600];
+  PC_TRY(pc_store_group(st, g));
+  for (size_t k = 0; k < sizeof frm_fields / sizeof frm_fields[0]; k++) {
+    const char *b = (const char *)F + frm_fields[k].off;
+    PC_TRY(frm_fields[k].is_long ? pc_store_attr_long(st, g, frm_fields[k].name, *(const long *)(const void *)b)
+                                 : pc_store_attr_double(st, g, frm_fields[k].name, *(const double *)(const void *)b));
+  }
+  PC_TRY(pc_store_attr_str(st, g, "scheme", F->scheme->name));
+  long words[4 + 4 * FRM_NBIN];
+  memcpy(words, F->rng.s, 4 * sizeof(long));
+  for (int a = 0; a < 2; a++)
+    for (int b = 0; b < FRM_NBIN; b++) words[4 + a * FRM_NBIN + b] = F->loc_ev[a][b];
+  for (int a = 0; a < 2; a++)
+    for (int b = 0; b < FRM_NBIN; b++) words[4 + 2 * FRM_NBIN + a * FRM_NBIN + b] = F->loc_n0[a][b];
+  snprintf(p, sizeof p, "%s/words", g);
+  PC_TRY(pc_store_write_longs(st, p, sizeof words / sizeof words[0], words));
+  const frm_table *t[3] = {&F->ev, &F->se, &F->ho};
+  static const char *const tn[3] = {"events", "series", "holds"};
+  for (int q = 0; q < 3; q++) {
+    snprintf(p, sizeof p, "%s/%s", g, tn[q]);
+    PC_TRY(pc_store_write_doubles(st, p, "", (size_t)(t[q]->rows * t[q]->ncols), t[q]->v));
+  }
+  return PC_OK;
+}
+
+pc_status dem_frm_load(dem_scene *s, pc_store *st, const char *g)
+{
+  pc_ctx *ctx = s->ctx;
+  char p[600];
+  /* the saved strengths are the scene's (dem_scene_load restored them);
+   * dem_frm_begin draws afresh, so keep them aside */
+  size_t nb = (size_t)(s->n ? s->n : 1) * sizeof(double);
+  double *keep = pc_malloc(ctx, nb);
+  if (!keep) return PC_ERR_NOMEM;
+  memcpy(keep, s->strength, (size_t)s->n * sizeof(double));
+  pc_status r = dem_frm_begin(s);
+  if (r == PC_OK) memcpy(s->strength, keep, (size_t)s->n * sizeof(double));
+  pc_free(ctx, keep, nb);
+  PC_TRY(r);
+  struct dem_frm_state *F = s->frm;
+  char *scheme = NULL;
+  PC_TRY(pc_store_get_attr_str(st, g, "scheme", &scheme));
+  int same = strcmp(scheme, F->scheme->name) == 0;
+  pc_free(ctx, scheme, strlen(scheme) + 1);
+  if (!same) return pc_raise(ctx, PC_ERR_FORMAT, "checkpoint: %s was written with another breakage scheme", g);
+  for (size_t k = 0; k < sizeof frm_fields / sizeof frm_fields[0]; k++) {
+    char *b = (char *)F + frm_fields[k].off;
+    if (frm_fields[k].is_long)
+      PC_TRY(pc_store_get_attr_long(st, g, frm_fields[k].name, (long *)(void *)b));
+    else
+      PC_TRY(pc_store_get_attr_double(st, g, frm_fields[k].name, (double *)(void *)b));
+  }
+  size_t m = 0;
+  long *w = NULL;
+  snprintf(p, sizeof p, "%s/words", g);
+  PC_TRY(pc_store_read_longs(st, p, &m, &w));
+  if (m == 4 + 4 * FRM_NBIN) {
+    memcpy(F->rng.s, w, 4 * sizeof(long));
+    for (int a = 0; a < 2; a++)
+      for (int b = 0; b < FRM_NBIN; b++) {
+        F->loc_ev[a][b] = w[4 + a * FRM_NBIN + b];
+        F->loc_n0[a][b] = w[4 + 2 * FRM_NBIN + a * FRM_NBIN + b];
+      }
+  }
+  pc_free(ctx, w, (m ? m : 1) * sizeof(long));
+  if (m != 4 + 4 * FRM_NBIN) return pc_raise(ctx, PC_ERR_FORMAT, "checkpoint: %s has %zu words", p, m);
+  frm_table *t[3] = {&F->ev, &F->se, &F->ho};
+  static const char *const tn[3] = {"events", "series", "holds"};
+  for (int q = 0; q < 3; q++) {
+    snprintf(p, sizeof p, "%s/%s", g, tn[q]);
+    double *v = NULL;
+    PC_TRY(pc_store_read_doubles(st, p, &m, &v));
+    long rows = (long)(m / (size_t)t[q]->ncols);
+    pc_status rr = PC_OK;
+    if (m % (size_t)t[q]->ncols) {
+      rr = pc_raise(ctx, PC_ERR_FORMAT, "checkpoint: %s is not whole rows", p);
+    } else if (rows > t[q]->cap) {
+      size_t row = (size_t)t[q]->ncols * sizeof(double);
+      double *gv = pc_realloc(ctx, t[q]->v, (size_t)t[q]->cap * row, (size_t)(rows + 256) * row);
+      if (gv)
+        t[q]->v = gv, t[q]->cap = rows + 256;
+      else
+        rr = PC_ERR_NOMEM;
+    }
+    if (rr == PC_OK) {
+      if (m) memcpy(t[q]->v, v, m * sizeof(double));
+      t[q]->rows = rows;
+    }
+    pc_free(ctx, v, (m ? m : 1) * sizeof(double));
+    PC_TRY(rr);
+  }
   return PC_OK;
 }

@@ -119,6 +119,13 @@ typedef struct pc_store pc_store;
  * under `group`/breakage. No-op (PC_OK) when breakage never started. */
 pc_status dem_frm_write(const dem_scene *s, pc_store *st, const char *group);
 
+/* Checkpoints: the bookkeeping (tables, counters, the draw stream, the
+ * location counts) under group g, and back into a scene restored by
+ * dem_scene_load (whose strengths it keeps). dem_frm_save is a no-op when
+ * breakage never started. */
+pc_status dem_frm_save(const dem_scene *s, pc_store *st, const char *g);
+pc_status dem_frm_load(dem_scene *s, pc_store *st, const char *g);
+
 /* Counters for summaries and tests. */
 typedef struct {
   long events;           /* particles replaced */

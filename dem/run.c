@@ -10,6 +10,7 @@
 
 #include "dem_internal.h"
 #include "frm.h"
+#include "grid.h" /* DEM_MODEL_VERSION */
 
 const char *const dem_record_columns[DEM_NCOLS] = {
     "strain",          "stress_platen_MPa", "stress_base_MPa",       "void_ratio",           "permeability_m2",
@@ -338,41 +339,188 @@ static pc_status blowup_raise(dem_scene *s, const char *stage, double strain, co
                   stage, s->cnt.steps, strain, w, why);
 }
 
-/* Loading: the platen moves down until the target stress or strain. */
-static pc_status load(dem_scene *s, records *rec, pc_store *st, const char *group, dem_progress_fn cb, void *ud,
-                      double wall0, dem_summary *sum)
+/* The loading loop's own state: what a checkpoint carries beside the scene,
+ * the records and the summary. */
+typedef struct {
+  long k;           /* loading steps taken */
+  double next_rec;  /* strain of the next record row */
+  int next_snap;    /* next snapshot stress (index into the sorted list) */
+  double budget;    /* blow-up guard: energy the run was given, J */
+} load_state;
+
+/* What a checkpoint needs from run_core besides the scene and the loop. */
+typedef struct {
+  const dem_run_opts *o;  /* NULL or checkpoint_every 0: no checkpoints */
+  const char *cfg_text;   /* resolved parameters, compared on resume */
+  const dem_pack_info *pk;
+  long step_in;           /* scene step count when this process began loading */
+} ckpt_info;
+
+#define CKPT_GROUP "/checkpoint"
+
+/* Write a checkpoint (dem.h): a new store PATH.partial renamed onto PATH. */
+static pc_status write_checkpoint(dem_scene *s, const records *rec, const load_state *L, pc_store *st,
+                                  const char *group, const ckpt_info *ci, dem_summary *sum)
+{
+  pc_ctx *ctx = s->ctx;
+  const dem_run_opts *o = ci->o;
+  const dem_pack_info *pk = ci->pk;
+  pc_store *ck = NULL;
+  pc_status r = pc_store_create(ctx, o->checkpoint_path, &ck);
+  if (r == PC_OK) r = pc_store_attr_str(ck, "/", "pc_kind", DEM_CHECKPOINT_KIND);
+  if (r == PC_OK) r = pc_store_attr_str(ck, "/", "model_version", DEM_MODEL_VERSION);
+  if (r == PC_OK) r = pc_store_copy(ck, "/run", st, group);
+  for (int i = 0; r == PC_OK && o->carry && o->carry[i]; i++)
+    if (pc_store_exists(st, o->carry[i])) r = pc_store_copy(ck, o->carry[i], st, o->carry[i]);
+  if (r == PC_OK) r = pc_store_group(ck, CKPT_GROUP);
+  if (r == PC_OK && ci->cfg_text) r = pc_store_write_text(ck, CKPT_GROUP "/params_text", ci->cfg_text);
+  struct { const char *k; double v; } d[] = {
+      {"next_rec", L->next_rec}, {"budget", L->budget}, {"rec_k0", rec->k0}, {"rec_h0", rec->h0},
+      {"rec_t0", rec->t0}, {"e0", sum->e0}, {"h0", sum->h0}, {"max_inertial", sum->max_inertial},
+      {"pack_sigma0", pk->sigma0}, {"pack_growth_friction", pk->growth_friction},
+      {"strain", (rec->h0 - s->zp) / rec->h0}};
+  struct { const char *k; long v; } l[] = {
+      {"k", L->k}, {"next_snap", L->next_snap}, {"rec_step0", rec->step0}, {"records", rec->nrec},
+      {"steps_prep", sum->steps_prep}, {"pack_attempts", pk->attempts}, {"checkpoint_every", o->checkpoint_every},
+      {"step", s->cnt.steps}};
+  for (size_t i = 0; i < sizeof d / sizeof d[0] && r == PC_OK; i++) r = pc_store_attr_double(ck, CKPT_GROUP, d[i].k, d[i].v);
+  for (size_t i = 0; i < sizeof l / sizeof l[0] && r == PC_OK; i++) r = pc_store_attr_long(ck, CKPT_GROUP, l[i].k, l[i].v);
+  if (r == PC_OK)
+    r = pc_store_write_doubles(ck, CKPT_GROUP "/records", "", (size_t)rec->nrec * DEM_NCOLS, rec->rows);
+  if (r == PC_OK) r = dem_scene_save(s, ck, CKPT_GROUP "/scene");
+  if (r == PC_OK && s->frm) r = dem_frm_save(s, ck, CKPT_GROUP "/frm");
+  if (r == PC_OK) r = pc_store_commit(&ck);
+  pc_store_close(&ck); /* after a failure: the previous checkpoint stays as it was */
+  if (r != PC_OK) {
+    char m[PC_MSG_MAX];
+    snprintf(m, sizeof m, "%s", ctx->msg);
+    return pc_raise(ctx, r, "writing the checkpoint %s (the previous one is intact): %s", o->checkpoint_path, m);
+  }
+  sum->checkpoints++;
+  if (o->on_checkpoint) o->on_checkpoint(o->ud, L->k, (rec->h0 - s->zp) / rec->h0);
+  return PC_OK;
+}
+
+static pc_status ckpt_attr_str_is(pc_ctx *ctx, pc_store *ck, const char *obj, const char *name, const char *want,
+                                  int *same)
+{
+  char *v = NULL;
+  *same = 0;
+  if (!pc_store_exists(ck, obj)) return PC_OK;
+  PC_TRY(pc_store_get_attr_str(ck, obj, name, &v));
+  *same = strcmp(v, want) == 0;
+  pc_free(ctx, v, strlen(v) + 1);
+  return PC_OK;
+}
+
+/* Restore a run from the checkpoint o->resume into a new scene *sp, and copy
+ * the run group and carry paths of the checkpoint into st. */
+static pc_status resume_from(pc_ctx *ctx, const dem_params *p, pc_store *st, const char *group, const ckpt_info *ci,
+                             dem_scene **sp, records *rec, load_state *L, dem_summary *sum, dem_pack_info *pk)
+{
+  pc_store *ck = ci->o->resume;
+  const char *path = pc_store_path(ck);
+  int same = 0;
+  if (ckpt_attr_str_is(ctx, ck, "/", "pc_kind", DEM_CHECKPOINT_KIND, &same) != PC_OK || !same)
+    return pc_raise(ctx, PC_ERR_FORMAT, "%s is not a DEM checkpoint (no pc_kind '%s')", path, DEM_CHECKPOINT_KIND);
+  if (ckpt_attr_str_is(ctx, ck, "/", "model_version", DEM_MODEL_VERSION, &same) != PC_OK || !same)
+    return pc_raise(ctx, PC_ERR_FORMAT,
+                    "%s was written by another version of the DEM model (this propcond runs %s): it cannot be "
+                    "continued exactly; start the run again",
+                    path, DEM_MODEL_VERSION);
+  if (ci->cfg_text && pc_store_exists(ck, CKPT_GROUP "/params_text")) {
+    char *t = NULL;
+    PC_TRY(pc_store_read_text(ck, CKPT_GROUP "/params_text", &t));
+    same = strcmp(t, ci->cfg_text) == 0;
+    pc_free(ctx, t, strlen(t) + 1);
+    if (!same)
+      return pc_raise(ctx, PC_ERR_INVALID,
+                      "%s was written for other parameters than this run's (the resolved configuration differs: "
+                      "defaults changed between versions?); start the run again",
+                      path);
+  }
+  PC_TRY(pc_store_copy(st, group, ck, "/run"));
+  for (int i = 0; ci->o->carry && ci->o->carry[i]; i++)
+    if (pc_store_exists(ck, ci->o->carry[i])) PC_TRY(pc_store_copy(st, ci->o->carry[i], ck, ci->o->carry[i]));
+  PC_TRY(dem_scene_create(ctx, p, sp));
+  dem_scene *s = *sp;
+  PC_TRY(dem_scene_load(s, ck, CKPT_GROUP "/scene"));
+  if (s->vp != -p->loading_velocity || !(s->dt > 0) || s->n < 1) /* between loading steps the platen moves */
+    return pc_raise(ctx, PC_ERR_FORMAT, "%s: the saved scene is not between two loading steps (platen speed %.4g m/s, "
+                    "step %.4g s, %ld particles)", path, s->vp, s->dt, s->n);
+  if (pc_store_exists(ck, CKPT_GROUP "/frm")) {
+    if (!p->breakage.enabled)
+      return pc_raise(ctx, PC_ERR_FORMAT, "%s holds breakage state but the run has breakage off", path);
+    PC_TRY(dem_frm_load(s, ck, CKPT_GROUP "/frm"));
+  } else if (p->breakage.enabled) {
+    PC_TRY(dem_frm_begin(s)); /* cannot happen for checkpoints this code writes: bookkeeping starts with loading */
+  }
+  struct { const char *k; double *v; } d[] = {
+      {"next_rec", &L->next_rec}, {"budget", &L->budget}, {"rec_k0", &rec->k0}, {"rec_h0", &rec->h0},
+      {"rec_t0", &rec->t0}, {"e0", &sum->e0}, {"h0", &sum->h0}, {"max_inertial", &sum->max_inertial},
+      {"pack_sigma0", &pk->sigma0}, {"pack_growth_friction", &pk->growth_friction}};
+  long next_snap = 0, nrec = 0, attempts = 0;
+  struct { const char *k; long *v; } l[] = {{"k", &L->k},         {"next_snap", &next_snap},
+                                            {"rec_step0", &rec->step0}, {"records", &nrec},
+                                            {"steps_prep", &sum->steps_prep}, {"pack_attempts", &attempts}};
+  for (size_t i = 0; i < sizeof d / sizeof d[0]; i++) PC_TRY(pc_store_get_attr_double(ck, CKPT_GROUP, d[i].k, d[i].v));
+  for (size_t i = 0; i < sizeof l / sizeof l[0]; i++) PC_TRY(pc_store_get_attr_long(ck, CKPT_GROUP, l[i].k, l[i].v));
+  L->next_snap = (int)next_snap;
+  pk->attempts = (int)attempts;
+  pk->e0 = sum->e0, pk->h0 = sum->h0;
+  size_t m = 0;
+  double *v = NULL;
+  PC_TRY(pc_store_read_doubles(ck, CKPT_GROUP "/records", &m, &v));
+  pc_status r = PC_OK;
+  if (nrec < 1 || nrec > rec->cap || m != (size_t)nrec * DEM_NCOLS || next_snap < 0 ||
+      next_snap > p->snapshot_stresses.n)
+    r = pc_raise(ctx, PC_ERR_FORMAT, "%s: the loading state is not consistent (%ld records)", path, nrec);
+  else
+    memcpy(rec->rows, v, m * sizeof(double)), rec->nrec = nrec;
+  pc_free(ctx, v, (m ? m : 1) * sizeof(double));
+  return r;
+}
+
+/* Loading: the platen moves down until the target stress or strain. With
+ * resumed set, L, rec and the scene come from a checkpoint and the loop goes
+ * on where it stopped. */
+static pc_status load(dem_scene *s, records *rec, load_state *L, int resumed, pc_store *st, const char *group,
+                      dem_progress_fn cb, void *ud, double wall0, const ckpt_info *ci, dem_summary *sum)
 {
   const dem_params *p = &s->p;
   double A = DEM_PI * s->Rc * s->Rc;
   double snaps[PC_LIST_MAX];
-  int nsnap = p->snapshot_stresses.n, next_snap = 0;
+  int nsnap = p->snapshot_stresses.n;
   memcpy(snaps, p->snapshot_stresses.v, sizeof(double) * (size_t)nsnap);
   qsort(snaps, (size_t)nsnap, sizeof(double), cmp_double);
-  while (next_snap < nsnap && snaps[next_snap] <= 0) next_snap++; /* 0: no snapshot at rest here */
   int brk = p->breakage.enabled;
   long check_every = p->breakage.check_every > 0 ? p->breakage.check_every : 1;
-  s->vp = -p->loading_velocity;
-  double next_rec = p->strain_increment;
-  record_row(s, rec);
-  blowup_guard guard = {dem_kinetic_energy(s) + s->e_elastic};
-  {
+  long ck_every = ci->o && st && ci->o->checkpoint_path ? ci->o->checkpoint_every : 0;
+  if (!resumed) {
+    L->k = 0;
+    L->next_snap = 0;
+    while (L->next_snap < nsnap && snaps[L->next_snap] <= 0) L->next_snap++; /* 0: no snapshot at rest here */
+    s->vp = -p->loading_velocity;
+    L->next_rec = p->strain_increment;
+    record_row(s, rec);
+    L->budget = dem_kinetic_energy(s) + s->e_elastic;
     double mg = 0; /* potential energy the pack could release falling to the base */
     for (long i = 0; i < s->n; i++) mg += s->m[i] * s->g * s->zp;
-    guard.budget += mg;
+    L->budget += mg;
+    if (ck_every > 0) PC_TRY(write_checkpoint(s, rec, L, st, group, ci, sum)); /* keeps the preparation */
   }
-  long k = 0;
   for (;;) {
     pc_status st_step = dem_step(s);
     if (st_step == PC_ERR_UNSTABLE) return blowup_raise(s, "loading", (rec->h0 - s->zp) / rec->h0, NULL);
     if (st_step != PC_OK) return st_step;
-    guard.budget += fabs(s->wall_f[DEM_WALL_PLATEN] * s->vp) * s->dt;
-    k++;
-    if (k % BLOWUP_EVERY == 0) {
+    L->budget += fabs(s->wall_f[DEM_WALL_PLATEN] * s->vp) * s->dt;
+    L->k++;
+    if (L->k % BLOWUP_EVERY == 0) {
       char what[600];
-      if (blowup_find(s, &guard, what, sizeof what))
+      if (blowup_find(s, &(blowup_guard){L->budget}, what, sizeof what))
         return blowup_raise(s, "loading", (rec->h0 - s->zp) / rec->h0, what);
     }
-    if (brk && k % check_every == 0) {
+    if (brk && L->k % check_every == 0) {
       int nb = 0;
       PC_TRY(dem_frm_check(s, &nb));
     }
@@ -383,21 +531,24 @@ static pc_status load(dem_scene *s, records *rec, pc_store *st, const char *grou
       if (I > sum->max_inertial) sum->max_inertial = I;
     }
     int done = sp >= p->target_stress || strain >= p->max_strain;
-    while (next_snap < nsnap && sp >= snaps[next_snap]) {
-      if (st) PC_TRY(write_snapshot(s, st, group, next_snap, strain));
-      next_snap++;
+    while (L->next_snap < nsnap && sp >= snaps[L->next_snap]) {
+      if (st) PC_TRY(write_snapshot(s, st, group, L->next_snap, strain));
+      L->next_snap++;
     }
-    if (strain >= next_rec || done) {
+    if (strain >= L->next_rec || done) {
       char what[600];
-      if (blowup_find(s, &guard, what, sizeof what)) return blowup_raise(s, "loading", strain, what);
+      if (blowup_find(s, &(blowup_guard){L->budget}, what, sizeof what)) return blowup_raise(s, "loading", strain, what);
       record_row(s, rec);
-      while (next_rec <= strain) next_rec += p->strain_increment;
-      if (cb && cb(ud, "loading", strain, sp, p->target_stress, pc_now() - wall0))
+      while (L->next_rec <= strain) L->next_rec += p->strain_increment;
+      int stop = cb && cb(ud, "loading", strain, sp, p->target_stress, pc_now() - wall0);
+      if (!done && (stop || pc_ctx_interrupted(s->ctx))) {
+        /* a checkpoint here lets --resume go on from this very step */
+        if (ck_every > 0) PC_TRY(write_checkpoint(s, rec, L, st, group, ci, sum));
         return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted at strain %.4f, stress %.4g MPa", strain, sp * 1e-6);
-      if (pc_ctx_interrupted(s->ctx))
-        return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted at strain %.4f, stress %.4g MPa", strain, sp * 1e-6);
+      }
     }
     if (done) break;
+    if (ck_every > 0 && L->k % ck_every == 0) PC_TRY(write_checkpoint(s, rec, L, st, group, ci, sum));
   }
   return PC_OK;
 }
@@ -405,63 +556,76 @@ static pc_status load(dem_scene *s, records *rec, pc_store *st, const char *grou
 /* The whole run; st may be NULL (nothing written: tests, threads). When rows
  * is given it receives the records (caller frees nrows*DEM_NCOLS doubles). */
 static pc_status run_core(pc_ctx *ctx, const dem_params *p, pc_store *st, const char *group, const char *cfg_text,
-                          dem_progress_fn cb, void *cb_ud, dem_summary *sum, double **rows, long *nrows)
+                          dem_progress_fn cb, void *cb_ud, const dem_run_opts *o, dem_summary *sum, double **rows,
+                          long *nrows)
 {
   double wall0 = pc_now();
   memset(sum, 0, sizeof *sum);
+  sum->resumed_step = -1;
   dem_scene *s = NULL;
   records rec;
   memset(&rec, 0, sizeof rec);
   dem_pack_info pk;
   memset(&pk, 0, sizeof pk);
+  load_state L;
+  memset(&L, 0, sizeof L);
+  ckpt_info ci = {o, cfg_text, &pk, 0};
+  int resumed = st && o && o->resume;
   pc_status r = PC_OK;
-  if (st) r = pc_store_group(st, group);
-  if (st && r == PC_OK) r = write_params(st, group, p, cfg_text);
+  if (st && !resumed) r = pc_store_group(st, group);
+  if (st && !resumed && r == PC_OK) r = write_params(st, group, p, cfg_text);
   if (r != PC_OK) return r;
-  r = dem_scene_create(ctx, p, &s);
-  if (r != PC_OK) goto out;
   rec.cap = (long)ceil(p->max_strain / p->strain_increment) + 16;
   rec.rows = pc_calloc(ctx, (size_t)rec.cap * DEM_NCOLS, sizeof(double));
   if (!rec.rows) {
     r = PC_ERR_NOMEM;
     goto out;
   }
-  if (cb && cb(cb_ud, "preparing", 0, 0, p->target_stress, 0)) {
-    r = pc_raise(ctx, PC_ERR_INTERRUPTED, "interrupted before preparation");
-    goto out;
-  }
-  r = dem_pack_prepare(s, &pk);
-  if (r == PC_ERR_UNSTABLE) r = blowup_raise(s, "pack preparation", 0.0, NULL);
-  sum->steps_prep = s->cnt.steps;
-  sum->e0 = pk.e0;
-  sum->h0 = pk.h0;
-  if (r != PC_OK) goto out;
-  /* Loading material state; density scaling, when asked, only from here. */
-  s->mu = p->friction;
-  s->g = p->gravity;
-  s->alpha = p->damping_local;
-  if (p->density_scaling != 1.0) {
-    s->rho = p->particle_density * p->density_scaling;
-    for (long i = 0; i < s->n; i++) dem_particle_set_radius(s, i, s->r_final[i]);
-    s->f_valid = 0;
-  }
-  dem_scene_refresh_sizes(s);
-  if (p->time_step > 0 && p->time_step > s->dt_crit) {
-    r = pc_raise(ctx, PC_ERR_INVALID, "time.step %.4g s is above the critical step %.4g s", p->time_step, s->dt_crit);
-    goto out;
-  }
-  rec.h0 = s->zp;
-  rec.t0 = s->time;
-  rec.step0 = s->cnt.steps;
-  if (p->breakage.enabled) { /* FRM bookkeeping from the start of loading (frm.h) */
-    r = dem_frm_begin(s);
+  if (resumed) {
+    r = resume_from(ctx, p, st, group, &ci, &s, &rec, &L, sum, &pk);
     if (r != PC_OK) goto out;
+    sum->resumed_step = L.k;
+  } else {
+    r = dem_scene_create(ctx, p, &s);
+    if (r != PC_OK) goto out;
+    if (cb && cb(cb_ud, "preparing", 0, 0, p->target_stress, 0)) {
+      r = pc_raise(ctx, PC_ERR_INTERRUPTED, "interrupted before preparation");
+      goto out;
+    }
+    r = dem_pack_prepare(s, &pk);
+    if (r == PC_ERR_UNSTABLE) r = blowup_raise(s, "pack preparation", 0.0, NULL);
+    sum->steps_prep = s->cnt.steps;
+    sum->e0 = pk.e0;
+    sum->h0 = pk.h0;
+    if (r != PC_OK) goto out;
+    /* Loading material state; density scaling, when asked, only from here. */
+    s->mu = p->friction;
+    s->g = p->gravity;
+    s->alpha = p->damping_local;
+    if (p->density_scaling != 1.0) {
+      s->rho = p->particle_density * p->density_scaling;
+      for (long i = 0; i < s->n; i++) dem_particle_set_radius(s, i, s->r_final[i]);
+      s->f_valid = 0;
+    }
+    dem_scene_refresh_sizes(s);
+    if (p->time_step > 0 && p->time_step > s->dt_crit) {
+      r = pc_raise(ctx, PC_ERR_INVALID, "time.step %.4g s is above the critical step %.4g s", p->time_step, s->dt_crit);
+      goto out;
+    }
+    rec.h0 = s->zp;
+    rec.t0 = s->time;
+    rec.step0 = s->cnt.steps;
+    if (p->breakage.enabled) { /* FRM bookkeeping from the start of loading (frm.h) */
+      r = dem_frm_begin(s);
+      if (r != PC_OK) goto out;
+    }
   }
+  ci.step_in = s->cnt.steps;
   double tl0 = pc_now();
-  r = load(s, &rec, st, group, cb, cb_ud, wall0, sum);
+  r = load(s, &rec, &L, resumed, st, group, cb, cb_ud, wall0, &ci, sum);
   double tl = pc_now() - tl0;
   sum->steps_load = s->cnt.steps - rec.step0;
-  if (tl > 0) sum->particle_steps_per_s = (double)s->n * (double)sum->steps_load / tl;
+  if (tl > 0) sum->particle_steps_per_s = (double)s->n * (double)(s->cnt.steps - ci.step_in) / tl;
 out:;
   pc_status r0 = r;
   char msg[PC_MSG_MAX];
@@ -510,7 +674,8 @@ out:;
       {"pack_growth_friction", pk.growth_friction}, {"pack_attempts", (double)pk.attempts},
       {"pack_forced_growth", s ? (double)s->pack_forced_growth : 0},
       {"time_detect_s", sum->t_detect}, {"time_force_s", sum->t_force}, {"time_integrate_s", sum->t_integrate},
-      {"particle_steps_per_s", sum->particle_steps_per_s}, {"wall_time_s", sum->wall_s}};
+      {"particle_steps_per_s", sum->particle_steps_per_s}, {"wall_time_s", sum->wall_s},
+      {"checkpoints", (double)sum->checkpoints}, {"resumed_at_step", (double)sum->resumed_step}};
   for (size_t i = 0; i < sizeof a / sizeof a[0] && w == PC_OK; i++) w = pc_store_attr_double(st, group, a[i].k, a[i].v);
   if (w == PC_OK) {
     char status[PC_MSG_MAX + 16];
@@ -537,13 +702,26 @@ pc_status dem_run_to_store(pc_ctx *ctx, const dem_params *p, pc_store *st, const
                            dem_progress_fn cb, void *cb_ud, dem_summary *sum)
 {
   if (!st) return pc_raise(ctx, PC_ERR_INVALID, "dem_run_to_store: no store");
-  return run_core(ctx, p, st, group, cfg_text, cb, cb_ud, sum, NULL, NULL);
+  return run_core(ctx, p, st, group, cfg_text, cb, cb_ud, NULL, sum, NULL, NULL);
+}
+
+pc_status dem_run_to_store_opts(pc_ctx *ctx, const dem_params *p, pc_store *st, const char *group,
+                                const char *cfg_text, dem_progress_fn cb, void *cb_ud, const dem_run_opts *o,
+                                dem_summary *sum)
+{
+  if (!st) return pc_raise(ctx, PC_ERR_INVALID, "dem_run_to_store_opts: no store");
+  if (o && o->checkpoint_every < 0)
+    return pc_raise(ctx, PC_ERR_INVALID, "checkpoint interval %ld steps (allowed: 0 for none, or >= 1)",
+                    o->checkpoint_every);
+  if (o && o->checkpoint_every > 0 && !o->checkpoint_path)
+    return pc_raise(ctx, PC_ERR_INVALID, "checkpoints asked for without a checkpoint file");
+  return run_core(ctx, p, st, group, cfg_text, cb, cb_ud, o, sum, NULL, NULL);
 }
 
 pc_status dem_run_records(pc_ctx *ctx, const dem_params *p, double **rows, long *nrows, dem_summary *sum)
 {
   *rows = NULL, *nrows = 0;
-  return run_core(ctx, p, NULL, "", NULL, NULL, NULL, sum, rows, nrows);
+  return run_core(ctx, p, NULL, "", NULL, NULL, NULL, NULL, sum, rows, nrows);
 }
 
 pc_status dem_write_xdmf(pc_ctx *ctx, const char *h5_path, const char *group, const char *xmf_path)

@@ -47,6 +47,8 @@ static pc_status grow_pairs(dem_scene *s, long need)
   return PC_OK;
 }
 
+pc_status dem_scene_reserve_pairs(dem_scene *s, long need) { return grow_pairs(s, need); }
+
 pc_status dem_particles_reserve(dem_scene *s, long need)
 {
   if (need > s->cap) {

@@ -1,0 +1,288 @@
+/* test_checkpoint.c - checkpoints and resume (docs/reliability.md): a run
+ * resumed from a checkpoint taken mid-loading ends with records, snapshots,
+ * size distributions and breakage tables bit-identical to the uninterrupted
+ * run; taking checkpoints does not change a run; an interrupted run leaves a
+ * checkpoint at the step it stopped; a checkpoint for other parameters, a
+ * store that is not a checkpoint, and a checkpoint that cannot be written are
+ * refused with their reason. */
+/* pc-test-cases: identity_unbreakable identity_breakable interrupt_then_resume refused */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "pc_test.h"
+#include "util_scenes.h"
+
+#define DIR PC_BINARY_DIR "/tests/"
+
+/* Copy a file byte for byte (the checkpoint as it stood at one moment). */
+static int copy_file(const char *from, const char *to)
+{
+  FILE *a = fopen(from, "rb"), *b = a ? fopen(to, "wb") : NULL;
+  int ok = a && b;
+  char buf[65536];
+  size_t n;
+  while (ok && (n = fread(buf, 1, sizeof buf, a)) > 0) ok = fwrite(buf, 1, n, b) == n;
+  if (a) fclose(a);
+  if (b) ok = fclose(b) == 0 && ok;
+  return ok;
+}
+
+typedef struct {
+  const char *ckpt, *saved; /* copy ckpt to saved after the take-th checkpoint */
+  long take, count, step_taken;
+} grab;
+
+static void on_ckpt(void *ud, long step, double strain)
+{
+  grab *g = ud;
+  (void)strain;
+  if (++g->count == g->take) {
+    g->step_taken = step;
+    if (!copy_file(g->ckpt, g->saved)) g->step_taken = -2;
+  }
+}
+
+/* One run into a new store at path (o may be NULL). */
+static pc_status run_to(pc_ctx *ctx, const dem_params *p, const char *path, const dem_run_opts *o, dem_summary *sum,
+                        dem_progress_fn cb, void *ud)
+{
+  pc_store *st = NULL;
+  pc_status r = pc_store_create(ctx, path, &st);
+  if (r != PC_OK) return r;
+  r = dem_run_to_store_opts(ctx, p, st, "/run", "resolved: test\n", cb, ud, o, sum);
+  if (r == PC_OK)
+    r = pc_store_commit(&st);
+  else
+    pc_store_close(&st);
+  return r;
+}
+
+/* Resume from the checkpoint file ck into a new store at path. */
+static pc_status resume_to(pc_ctx *ctx, const dem_params *p, const char *ck, const char *path, const char *cfg_text,
+                           dem_summary *sum)
+{
+  pc_store *c = NULL, *st = NULL;
+  pc_status r = pc_store_open(ctx, ck, PC_STORE_READ, &c);
+  if (r == PC_OK) r = pc_store_create(ctx, path, &st);
+  dem_run_opts o = {0};
+  o.resume = c;
+  if (r == PC_OK) r = dem_run_to_store_opts(ctx, p, st, "/run", cfg_text, NULL, NULL, &o, sum);
+  if (r == PC_OK)
+    r = pc_store_commit(&st);
+  else
+    pc_store_close(&st);
+  pc_store_close(&c);
+  return r;
+}
+
+/* Read the 1-D or 2-D float data at `path` of the store `file`. */
+static double *read_data(pc_ctx *ctx, const char *file, const char *path, size_t *n)
+{
+  pc_store *st = NULL;
+  *n = 0;
+  if (pc_store_open(ctx, file, PC_STORE_READ, &st) != PC_OK) return NULL;
+  double *v = NULL;
+  size_t rows = 0;
+  int cols = 0;
+  char **cn = NULL, **cu = NULL;
+  if (pc_store_read_table(st, path, &rows, &cols, &v, &cn, &cu) == PC_OK) {
+    *n = rows * (size_t)cols;
+    pc_store_free_names(st, cn, cols);
+    pc_store_free_names(st, cu, cols);
+  } else if (pc_store_read_doubles(st, path, n, &v) != PC_OK) {
+    v = NULL;
+  }
+  pc_store_close(&st);
+  return v;
+}
+
+/* The data at `path` is bit-identical in stores a and b. */
+static void same_data(pc_ctx *ctx, const char *a, const char *b, const char *path)
+{
+  size_t na = 0, nb = 0;
+  double *va = read_data(ctx, a, path, &na), *vb = read_data(ctx, b, path, &nb);
+  CHECK(va && vb, "%s: %s missing in %s or %s", path, ctx->msg, a, b);
+  if (va && vb) {
+    CHECK(na == nb && na > 0, "%s: %zu values in %s, %zu in %s", path, na, a, nb, b);
+    if (na == nb) {
+      size_t first = na;
+      for (size_t i = 0; i < na && first == na; i++)
+        if (memcmp(&va[i], &vb[i], sizeof(double)) != 0) first = i;
+      CHECK(first == na, "%s: value %zu differs: %.17g in %s, %.17g in %s", path, first, va[first], a, vb[first], b);
+    }
+  }
+  pc_free(ctx, va, (na ? na : 1) * sizeof(double));
+  pc_free(ctx, vb, (nb ? nb : 1) * sizeof(double));
+}
+
+static long attr_long(pc_ctx *ctx, const char *file, const char *obj, const char *name)
+{
+  pc_store *st = NULL;
+  long v = -999;
+  if (pc_store_open(ctx, file, PC_STORE_READ, &st) == PC_OK) {
+    double d = 0;
+    if (pc_store_get_attr_long(st, obj, name, &v) != PC_OK && pc_store_get_attr_double(st, obj, name, &d) == PC_OK)
+      v = (long)d;
+    pc_store_close(&st);
+  }
+  return v;
+}
+
+/* Uninterrupted run A; run B with checkpoints, the take-th copied aside;
+ * run C resumed from that copy. A, B and C must agree bit for bit on every
+ * path in `paths`. Returns the loading step C resumed at. */
+static long identity(const dem_params *p, const char *tag, long every, long take, const char *const *paths)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  char a[512], b[512], c[512], ck[600], saved[700];
+  snprintf(a, sizeof a, DIR "ckpt_%s_a.h5", tag);
+  snprintf(b, sizeof b, DIR "ckpt_%s_b.h5", tag);
+  snprintf(c, sizeof c, DIR "ckpt_%s_c.h5", tag);
+  snprintf(ck, sizeof ck, "%s.ckpt", b);
+  snprintf(saved, sizeof saved, "%s.saved", ck);
+  dem_summary sa, sb, sc;
+  CHECK(run_to(&ctx, p, a, NULL, &sa, NULL, NULL) == PC_OK, "run A: %s", ctx.msg);
+  grab g = {ck, saved, take, 0, -1};
+  dem_run_opts o = {0};
+  o.checkpoint_every = every, o.checkpoint_path = ck, o.on_checkpoint = on_ckpt, o.ud = &g;
+  CHECK(run_to(&ctx, p, b, &o, &sb, NULL, NULL) == PC_OK, "run B: %s", ctx.msg);
+  CHECK(g.step_taken == (take - 1) * every, "checkpoint %ld taken at step %ld (B wrote %ld)", take, g.step_taken,
+        sb.checkpoints);
+  CHECK(sb.checkpoints >= take + 1, "B wrote %ld checkpoints, the test needs one after the %ld-th", sb.checkpoints, take);
+  CHECK(resume_to(&ctx, p, saved, c, "resolved: test\n", &sc) == PC_OK, "resume C: %s", ctx.msg);
+  CHECK(sc.resumed_step == g.step_taken, "C resumed at %ld", sc.resumed_step);
+  CHECK(sa.records == sb.records && sa.records == sc.records && sa.records > 5, "records %ld / %ld / %ld", sa.records,
+        sb.records, sc.records);
+  CHECK(sa.steps_prep + sa.steps_load == sc.steps_prep + sc.steps_load, "steps %ld+%ld vs %ld+%ld", sa.steps_prep,
+        sa.steps_load, sc.steps_prep, sc.steps_load);
+  CHECK(sa.particles == sc.particles && sa.broken == sc.broken, "particles %ld/%ld broken %ld/%ld", sa.particles,
+        sc.particles, sa.broken, sc.broken);
+  for (int i = 0; paths[i]; i++) {
+    same_data(&ctx, a, b, paths[i]);
+    same_data(&ctx, a, c, paths[i]);
+  }
+  CHECK(attr_long(&ctx, c, "/run", "resumed_at_step") == g.step_taken, "C's resumed_at_step attribute");
+  return g.step_taken;
+}
+
+static int identity_unbreakable(void)
+{
+  dem_params p;
+  dem_test_tiny_params(&p);
+  p.wall_friction = 0.3; /* the wall tangential histories are state too */
+  p.snapshot_stresses.n = 2; /* one before the resume point, one after */
+  p.snapshot_stresses.v[0] = 0.3e6;
+  p.snapshot_stresses.v[1] = 2.5e6;
+  static const char *const paths[] = {"/run/records", "/run/snapshots/s00/positions", "/run/snapshots/s01/positions",
+                                      "/run/snapshots/s01/velocities", "/run/psd/s01", NULL};
+  long k = identity(&p, "u", 600, 4, paths);
+  CHECK(k == 1800, "resumed at %ld", k);
+  return PC_TEST_RESULT;
+}
+
+/* Breakage with Weibull strengths (the FRM draw stream), fines removed (the
+ * particle order changes at removals): events before and after the resume. */
+static int identity_breakable(void)
+{
+  dem_params p;
+  dem_test_tiny_params(&p);
+  p.target_stress = 6e6;
+  p.breakage.enabled = 1;
+  p.breakage.strength_mode = DEM_STRENGTH_WEIBULL;
+  p.breakage.sigma0 = 20e6;
+  p.breakage.d_ref = 0.6e-3;
+  p.breakage.min_diameter = 0.3e-3;
+  p.breakage.fines = DEM_FINES_REMOVE;
+  static const char *const paths[] = {"/run/records",         "/run/breakage/events",   "/run/breakage/series",
+                                      "/run/breakage/holds",    "/run/breakage/location", NULL};
+  identity(&p, "b", 1500, 10, paths);
+  /* the resume point lies inside the breakage history: events on both sides */
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  size_t n_saved = 0, n_all = 0;
+  double *ev_saved = read_data(&ctx, DIR "ckpt_b_b.h5.ckpt.saved", "/checkpoint/frm/events", &n_saved);
+  double *ev_all = read_data(&ctx, DIR "ckpt_b_a.h5", "/run/breakage/events", &n_all);
+  CHECK(ev_saved && ev_all, "events: %s", ctx.msg);
+  CHECK(n_saved > 0 && n_all > n_saved, "event values before the resume %zu, in all %zu", n_saved, n_all);
+  pc_free(&ctx, ev_saved, (n_saved ? n_saved : 1) * sizeof(double));
+  pc_free(&ctx, ev_all, (n_all ? n_all : 1) * sizeof(double));
+  return PC_TEST_RESULT;
+}
+
+static int stop_at(void *ud, const char *stage, double strain, double stress, double target, double elapsed)
+{
+  int *calls = ud;
+  (void)strain, (void)stress, (void)target, (void)elapsed;
+  return strcmp(stage, "loading") == 0 && ++*calls == 6;
+}
+
+/* Interrupted (the progress callback says stop) with checkpoints on: the
+ * run ends PC_ERR_INTERRUPTED with a checkpoint at that very step, and the
+ * resume completes with the uninterrupted records. */
+static int interrupt_then_resume(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  dem_params p;
+  dem_test_tiny_params(&p);
+  const char *a = DIR "ckpt_i_a.h5", *b = DIR "ckpt_i_b.h5", *c = DIR "ckpt_i_c.h5", *ck = DIR "ckpt_i_b.h5.ckpt";
+  dem_summary sa, sb, sc;
+  CHECK(run_to(&ctx, &p, a, NULL, &sa, NULL, NULL) == PC_OK, "run A: %s", ctx.msg);
+  remove(ck);
+  int calls = 0;
+  dem_run_opts o = {0};
+  o.checkpoint_every = 1000000, o.checkpoint_path = ck; /* only the start of loading and the interrupt */
+  pc_status r = run_to(&ctx, &p, b, &o, &sb, stop_at, &calls);
+  CHECK(r == PC_ERR_INTERRUPTED, "run B: %s (%s)", pc_status_name(r), ctx.msg);
+  CHECK(sb.checkpoints == 2, "checkpoints %ld (start of loading, interrupt)", sb.checkpoints);
+  long k = attr_long(&ctx, ck, "/checkpoint", "k");
+  CHECK(k > 0 && k < sa.steps_load, "interrupt checkpoint at loading step %ld of %ld", k, sa.steps_load);
+  CHECK(resume_to(&ctx, &p, ck, c, "resolved: test\n", &sc) == PC_OK, "resume: %s", ctx.msg);
+  CHECK(sc.resumed_step == k, "resumed at %ld", sc.resumed_step);
+  same_data(&ctx, a, c, "/run/records");
+  return PC_TEST_RESULT;
+}
+
+static int refused(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  dem_params p;
+  dem_test_tiny_params(&p);
+  const char *b = DIR "ckpt_r_b.h5", *ck = DIR "ckpt_r_b.h5.ckpt";
+  dem_summary s;
+  dem_run_opts o = {0};
+  int calls = 0;
+  o.checkpoint_every = 1000000, o.checkpoint_path = ck;
+  CHECK(run_to(&ctx, &p, b, &o, &s, stop_at, &calls) == PC_ERR_INTERRUPTED, "run: %s", ctx.msg);
+  /* other parameters than the checkpoint's */
+  pc_status r = resume_to(&ctx, &p, ck, DIR "ckpt_r_c.h5", "resolved: other\n", &s);
+  CHECK(r == PC_ERR_INVALID && strstr(ctx.msg, "other parameters"), "%s: %s", pc_status_name(r), ctx.msg);
+  /* a store that is not a checkpoint */
+  r = resume_to(&ctx, &p, DIR "ckpt_r_b.h5.partial", DIR "ckpt_r_c.h5", "resolved: test\n", &s);
+  CHECK(r == PC_ERR_FORMAT && strstr(ctx.msg, "not a DEM checkpoint"), "%s: %s", pc_status_name(r), ctx.msg);
+  /* a checkpoint that cannot be written stops the run with the reason, its records kept */
+  o.checkpoint_path = DIR "no-such-dir/x.ckpt";
+  r = run_to(&ctx, &p, DIR "ckpt_r_d.h5", &o, &s, NULL, NULL);
+  CHECK(r != PC_OK && strstr(ctx.msg, "writing the checkpoint") && strstr(ctx.msg, "no-such-dir"), "%s: %s",
+        pc_status_name(r), ctx.msg);
+  CHECK(attr_long(&ctx, DIR "ckpt_r_d.h5.partial", "/run", "steps_prep") > 0, "the failed run's store keeps its counters");
+  /* a negative interval */
+  o.checkpoint_every = -1;
+  r = run_to(&ctx, &p, DIR "ckpt_r_e.h5", &o, &s, NULL, NULL);
+  CHECK(r == PC_ERR_INVALID && strstr(ctx.msg, "allowed"), "%s: %s", pc_status_name(r), ctx.msg);
+  return PC_TEST_RESULT;
+}
+
+int main(int argc, char **argv)
+{
+  static const pc_test_case cases[] = {
+      {"identity_unbreakable", identity_unbreakable},
+      {"identity_breakable", identity_breakable},
+      {"interrupt_then_resume", interrupt_then_resume},
+      {"refused", refused},
+  };
+  return pc_test_main(argc, argv, cases, 4);
+}
