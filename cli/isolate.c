@@ -57,6 +57,11 @@
     fprintf(stderr, "propcond: interrupted\n");
     return PC_EXIT_FAILED;
   }
+  if (sig == SIGPIPE) { /* the reader of our output went away (`propcond info X | head`): end as a filter does */
+    signal(SIGPIPE, SIG_DFL);
+    raise(SIGPIPE);
+    return PC_EXIT_FAILED;
+  }
   if (sig == SIGALRM)
     fprintf(stderr,
             "propcond: error: %s: gave up after %u s reading it: the file is corrupt or unusually large\n",

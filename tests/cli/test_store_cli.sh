@@ -142,5 +142,12 @@ for i in $(seq 1 40); do
 done
 [ "$crashes" -eq 0 ] && ok || bad "corrupt-files: $crashes runs crashed or hung"
 
+# A reader that goes away (`propcond info X | head -1`) ends the command as it
+# ends any filter (SIGPIPE), not with "the HDF5 library crashed reading it".
+unset ASAN_OPTIONS
+"$P" info "$S" 2>"$T/err" | { exec 0<&-; sleep 1; }
+rc=${PIPESTATUS[0]}
+if [ "$rc" -ne 2 ] && ! grep -q "crashed" "$T/err"; then ok; else bad "info | head: rc $rc: $(head -c 200 "$T/err")"; fi
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
