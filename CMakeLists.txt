@@ -15,6 +15,15 @@ option(PC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 option(PC_WITH_MPI "Use MPI for grids when found" ON)
 option(PC_BUILD_TESTS "Build the test suite" ON)
 option(PC_BUILD_BENCH "Build the benchmarks" ON)
+# The fragment-replacement breakage module (dem/frm*.c). OFF leaves it out: an
+# unbreakable-only build (breakage.enabled is then a config error, the
+# single-particle command is not offered); bench/frm_overhead.sh compares both.
+option(PC_FRM "Build the FRM particle-breakage module" ON)
+if(PC_FRM)
+  set(PC_HAVE_FRM 1)
+else()
+  set(PC_HAVE_FRM 0)
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(PC_WERROR)
@@ -52,7 +61,7 @@ if(PC_WITH_MPI)
     set(PC_HAVE_MPI 1)
   endif()
 endif()
-message(STATUS "propcond: MPI ${PC_HAVE_MPI}, sanitizers ${PC_SANITIZE}, -Werror ${PC_WERROR}")
+message(STATUS "propcond: MPI ${PC_HAVE_MPI}, FRM breakage ${PC_HAVE_FRM}, sanitizers ${PC_SANITIZE}, -Werror ${PC_WERROR}")
 
 include(cmake/buildinfo.cmake)
 

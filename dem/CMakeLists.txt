@@ -1,5 +1,10 @@
 # pcdem: the 3-D DEM oedometer with fragment-replacement breakage. Depends on pccore only.
 file(GLOB PC_DEM_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+# -DPC_FRM=OFF leaves the fragment-replacement module (frm*.c) out; frm.h then
+# gives the engine no-op hooks (PC_WITH_FRM=0), so the engine sources need no #if.
+if(NOT PC_FRM)
+  list(FILTER PC_DEM_SRC EXCLUDE REGEX "/frm[^/]*\\.c$")
+endif()
 # A folder without sources yet still gives an (interface) target, so the tree
 # configures while a module is being written.
 if(PC_DEM_SRC)
@@ -11,6 +16,7 @@ else()
 endif()
 target_include_directories(pcdem ${_SCOPE} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcdem ${_SCOPE} pccore GSL::gsl m)
+target_compile_definitions(pcdem ${_SCOPE} PC_WITH_FRM=${PC_HAVE_FRM})
 # One scene's step loop on threads (dem_params.threads; results do not depend
 # on the thread count). Without OpenMP the pragmas are ignored: serial.
 find_package(OpenMP COMPONENTS C)

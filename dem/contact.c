@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "dem_internal.h"
+#include "frm.h" /* PC_WITH_FRM */
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -552,10 +553,12 @@ static inline __attribute__((always_inline)) void force_loop(dem_scene *s, const
 
 void dem_forces(dem_scene *s)
 {
+#if PC_WITH_FRM
   if (s->p.breakage.enabled && s->fmax)
     force_loop(s, 1);
   else
-    force_loop(s, 0);
+#endif
+    force_loop(s, 0); /* without the FRM module (-DPC_FRM=OFF) the tracking variant is not even compiled */
 }
 
 long dem_contacts_brute(const dem_scene *s, long *pi, long *pj, long max)

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "dem.h"
+#include "dem_internal.h" /* dem_frm_unavailable: the scene's context */
 #include "frm.h"
 
 #define DEM_PI 3.14159265358979323846
@@ -177,6 +178,20 @@ static double dem_params_critical_step(const dem_params *p)
   return tr < tw ? tr : tw;
 }
 
+/* The reason reported at this key is not an impossible scene but a missing
+ * module (-DPC_FRM=OFF): worded without the "impossible scene" prefix. */
+#define FRM_KEY "breakage.enabled"
+
+#if PC_WITH_FRM
+#define SCHEME_NAMES() dem_frm_scheme_names()
+#else
+#define SCHEME_NAMES() "none: the FRM breakage module is not built in"
+pc_status dem_frm_unavailable(dem_scene *s)
+{
+  return pc_raise(s->ctx, PC_ERR_INVALID, "%s", DEM_FRM_MISSING);
+}
+#endif
+
 /* Every physically impossible combination, each with the key it is reported
  * at and a reason worded for the user who wrote the config. Returns how many
  * were found (at most max). */
@@ -218,6 +233,7 @@ static int check_reasons(const dem_params *p, dem_reason *r, int max)
       REASON("particles", "%ld particles of %g m in the cell give a void ratio %.3g below any packing", N, dm, e);
   }
   if (p->breakage.enabled) {
+#if PC_WITH_FRM
     if (!dem_frm_scheme_find(p->breakage.scheme))
       REASON("breakage.scheme", "unknown breakage scheme '%s' (allowed: %s)", p->breakage.scheme,
              dem_frm_scheme_names());
@@ -225,6 +241,10 @@ static int check_reasons(const dem_params *p, dem_reason *r, int max)
       REASON("breakage.min_diameter",
              "breakage.min_diameter %g m is not below the particle diameter: nothing could break",
              p->breakage.min_diameter);
+#else
+    /* the other breakage keys are moot: nothing could use them */
+    REASON(FRM_KEY, "%s", DEM_FRM_MISSING);
+#endif
   }
   /* A fixed step above the stability limit blows up (docs/reliability.md). */
   double dtc = dem_params_critical_step(p);
@@ -260,23 +280,28 @@ pc_status dem_params_from_config(pc_cfg *cfg, dem_params *p)
   pc_status s = pc_cfg_resolve(cfg, &dem_schema, "", p);
   if (strlen(p->breakage_scheme) >= sizeof p->breakage.scheme) {
     pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "breakage.scheme"), "breakage.scheme", "name too long (allowed: %s)",
-                 dem_frm_scheme_names());
+                 SCHEME_NAMES());
     return PC_ERR_CONFIG;
   }
   /* length checked above */
   memcpy(p->breakage.scheme, p->breakage_scheme, strlen(p->breakage_scheme) + 1);
   if (s != PC_OK) return s;
+#if PC_WITH_FRM
   if (p->breakage.enabled && !dem_frm_scheme_find(p->breakage.scheme)) {
     pc_cfg_error(cfg, pc_cfg_get(cfg, NULL, "breakage.scheme"), "breakage.scheme", "unknown scheme '%s' (allowed: %s)",
                  p->breakage.scheme, dem_frm_scheme_names());
     return PC_ERR_CONFIG;
   }
+#endif
   dem_reason r[12];
   int nr = check_reasons(p, r, 12);
   for (int i = 0; i < nr; i++) {
     /* at the key's own line when the file (or --set) has it */
     const pc_node *at = strcmp(r[i].key, "particles") == 0 ? NULL : pc_cfg_get(cfg, NULL, r[i].key);
-    pc_cfg_error(cfg, at, r[i].key, "impossible scene: %s", r[i].why);
+    if (strcmp(r[i].key, FRM_KEY) == 0 && !PC_WITH_FRM)
+      pc_cfg_error(cfg, at, r[i].key, "%s", r[i].why);
+    else
+      pc_cfg_error(cfg, at, r[i].key, "impossible scene: %s", r[i].why);
   }
   return nr ? PC_ERR_CONFIG : PC_OK;
 }

@@ -17,6 +17,22 @@ extern "C" {
 /* The engine's scene (dem/dem.h); repeated here so this header stands alone. */
 typedef struct dem_scene dem_scene;
 
+/* PC_WITH_FRM (set on pcdem by CMake, PUBLIC: -DPC_FRM=ON/OFF) says whether the
+ * module (dem/frm*.c) is compiled in. Without it, only the engine hooks below
+ * exist, as static inline no-ops (dem_frm_begin refuses), so the engine
+ * sources call them unconditionally and the compiler drops the calls; the pure
+ * parts (strength, Weibull fit, schemes) are not declared at all. */
+#ifndef PC_WITH_FRM
+#define PC_WITH_FRM 1
+#endif
+/* The one wording of "breakage asked of a build without it" (config check,
+ * dem_params_check, dem_frm_begin). */
+#define DEM_FRM_MISSING                                                                                          \
+  "breakage is not available: this propcond was built without the FRM breakage module (cmake -DPC_FRM=OFF); "   \
+  "rebuild with -DPC_FRM=ON"
+
+#if PC_WITH_FRM
+
 /* ---- strength ------------------------------------------------------------ */
 
 /* Characteristic strength at diameter d (m): sigma_s(d) = sigma0 (d/d_ref)^(-3/m),
@@ -82,42 +98,7 @@ const char *dem_frm_scheme_names(void);
  * that plane (rng may be NULL: then a fixed axis is used). Pure kernel. */
 void dem_frm_split_direction(const double n[3], const double hint[3], pc_rng *rng, double s[3]);
 
-/* ---- engine hooks ------------------------------------------------------------
- * Contract with the engine (dem/run.c, dem/scene.c):
- *  - dem_frm_check: called by the loading loop every breakage.check_every
- *    steps, only when breakage.enabled (never in preparation, never in an
- *    unbreakable scene). It may step the scene itself (dem_step) while it
- *    holds the platen, so simulated time advances inside the call.
- *  - dem_frm_destroy: called by dem_scene_destroy (NULL state is a no-op).
- *  - dem_frm_write: called by the engine's output code after the records, with
- *    the run's group; writes group/breakage/... (docs/store.md, docs/breakage.md).
- * The FRM state hangs off dem_scene.frm (dem_internal.h), created at the first
- * check: loading strain is measured from the platen height at that moment,
- * unless dem_frm_begin was called when loading started. */
-
-/* Start breakage bookkeeping now (platen height = loading start, initial
- * solid volume, strengths of the original particles drawn). Optional: the
- * first dem_frm_check calls it. PC_ERR_NOMEM, PC_ERR_INVALID (unknown scheme). */
-pc_status dem_frm_begin(dem_scene *s);
-
-/* Breakage check. Finds every particle whose F_max / d^2 exceeds its
- * strength; when there are any, holds the platen, replaces them all (one by
- * one, energy measured around each), cycles until the unbalanced-force ratio
- * is under breakage.ubf_tol (at most breakage.max_cycles cycles; cap hits are
- * counted), checks again (cascades are replaced while still held), then
- * restores the platen speed. *n_broken: particles replaced by this call.
- * Returns PC_ERR_NOMEM when the scene cannot grow, PC_ERR_UNSTABLE when a
- * particle escaped the cell or the state became non-finite. */
-pc_status dem_frm_check(dem_scene *s, int *n_broken);
-
-/* Free the FRM state of s (s->frm); no-op when there is none. */
-void dem_frm_destroy(dem_scene *s);
-
-typedef struct pc_store pc_store;
-/* Write the event table, the raw and equilibrium stress series with the
- * mass balance, the holds, the breakage-location summary and the counters
- * under `group`/breakage. No-op (PC_OK) when breakage never started. */
-pc_status dem_frm_write(const dem_scene *s, pc_store *st, const char *group);
+#endif /* PC_WITH_FRM: pure parts */
 
 /* Counters for summaries and tests. */
 typedef struct {
@@ -136,8 +117,70 @@ typedef struct {
   double ubf_last;       /* unbalanced-force ratio at the end of the last hold, - */
   double max_mass_err;   /* max |V_solid + V_fines - V_initial| / V_initial over all checks, - */
 } dem_frm_stats;
+typedef struct pc_store pc_store;
+
+/* ---- engine hooks ------------------------------------------------------------
+ * Contract with the engine (dem/run.c, dem/scene.c):
+ *  - dem_frm_check: called by the loading loop every breakage.check_every
+ *    steps, only when breakage.enabled (never in preparation, never in an
+ *    unbreakable scene). It may step the scene itself (dem_step) while it
+ *    holds the platen, so simulated time advances inside the call.
+ *  - dem_frm_destroy: called by dem_scene_destroy (NULL state is a no-op).
+ *  - dem_frm_write: called by the engine's output code after the records, with
+ *    the run's group; writes group/breakage/... (docs/store.md, docs/breakage.md).
+ * The FRM state hangs off dem_scene.frm (dem_internal.h), created at the first
+ * check: loading strain is measured from the platen height at that moment,
+ * unless dem_frm_begin was called when loading started. */
+
+#if PC_WITH_FRM
+/* Start breakage bookkeeping now (platen height = loading start, initial
+ * solid volume, strengths of the original particles drawn). Optional: the
+ * first dem_frm_check calls it. PC_ERR_NOMEM, PC_ERR_INVALID (unknown scheme). */
+pc_status dem_frm_begin(dem_scene *s);
+
+/* Breakage check. Finds every particle whose F_max / d^2 exceeds its
+ * strength; when there are any, holds the platen, replaces them all (one by
+ * one, energy measured around each), cycles until the unbalanced-force ratio
+ * is under breakage.ubf_tol (at most breakage.max_cycles cycles; cap hits are
+ * counted), checks again (cascades are replaced while still held), then
+ * restores the platen speed. *n_broken: particles replaced by this call.
+ * Returns PC_ERR_NOMEM when the scene cannot grow, PC_ERR_UNSTABLE when a
+ * particle escaped the cell or the state became non-finite. */
+pc_status dem_frm_check(dem_scene *s, int *n_broken);
+
+/* Free the FRM state of s (s->frm); no-op when there is none. */
+void dem_frm_destroy(dem_scene *s);
+
+/* Write the event table, the raw and equilibrium stress series with the
+ * mass balance, the holds, the breakage-location summary and the counters
+ * under `group`/breakage. No-op (PC_OK) when breakage never started. */
+pc_status dem_frm_write(const dem_scene *s, pc_store *st, const char *group);
+
 /* Zeroes *out when breakage never started. */
 void dem_frm_get_stats(const dem_scene *s, dem_frm_stats *out);
+#else /* !PC_WITH_FRM: built without the module (-DPC_FRM=OFF) */
+/* Raises PC_ERR_INVALID with DEM_FRM_MISSING on s's context (dem_config.c).
+ * Unreachable in practice: dem_scene_create refuses breakage.enabled first. */
+pc_status dem_frm_unavailable(dem_scene *s);
+static inline pc_status dem_frm_begin(dem_scene *s) { return dem_frm_unavailable(s); }
+static inline pc_status dem_frm_check(dem_scene *s, int *n_broken)
+{
+  (void)s;
+  if (n_broken) *n_broken = 0;
+  return PC_OK;
+}
+static inline void dem_frm_destroy(dem_scene *s) { (void)s; }
+static inline pc_status dem_frm_write(const dem_scene *s, pc_store *st, const char *group)
+{
+  (void)s, (void)st, (void)group;
+  return PC_OK;
+}
+static inline void dem_frm_get_stats(const dem_scene *s, dem_frm_stats *out)
+{
+  (void)s;
+  *out = (dem_frm_stats){0};
+}
+#endif /* PC_WITH_FRM */
 
 #ifdef __cplusplus
 }
