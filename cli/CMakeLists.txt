@@ -1,5 +1,15 @@
 # The propcond executable: option tables, commands, exit codes.
 file(GLOB PC_CLI_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+# Commands that need the FRM breakage module carry the line "pc-requires: frm"
+# (cli/commands.c lists them under #if PC_WITH_FRM); without it they are left out.
+if(NOT PC_FRM)
+  foreach(_f ${PC_CLI_SRC})
+    file(STRINGS ${_f} _req REGEX "pc-requires: frm")
+    if(_req)
+      list(REMOVE_ITEM PC_CLI_SRC ${_f})
+    endif()
+  endforeach()
+endif()
 add_executable(propcond ${PC_CLI_SRC})
 target_link_libraries(propcond PRIVATE pccpl pcsur pcdem pccore)
 if(PC_HAVE_MPI)

@@ -245,6 +245,9 @@ static void print_summary(info_walk *w, const char *file)
     free_text(w->ctx, cc);
     free_text(w->ctx, bt);
     free_text(w->ctx, h5);
+    long frm = -1; /* absent in stores written before the attribute existed */
+    if (pc_store_get_attr_long(w->st, "/run", "frm", &frm) == PC_OK)
+      printf("frm:      %s\n", frm ? "yes (FRM breakage module compiled in)" : "no (built with -DPC_FRM=OFF)");
     char *st = attr_text(w, "/run", "status");
     double wall = 0;
     int has_wall = pc_store_get_attr_double(w->st, "/run", "wall_time_s", &wall) == PC_OK;

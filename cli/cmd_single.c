@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "frm_single.h"
+/* pc-requires: frm (not built with -DPC_FRM=OFF; tests/cli/test_usage.sh reads this line) */
 #include "pc_store.h"
 
 typedef struct {

@@ -12,7 +12,9 @@ extern const pc_cli_command pc_cmd_table;
 extern const pc_cli_command pc_cmd_fit;
 extern const pc_cli_command pc_cmd_info;
 extern const pc_cli_command pc_cmd_export;
+#if PC_WITH_FRM /* cmd_single.c is built only with the FRM module (-DPC_FRM=ON) */
 extern const pc_cli_command pc_cmd_single_particle;
+#endif
 extern const pc_cli_command pc_cmd_plot;
 extern const pc_cli_command pc_cmd_fidelity;
 
@@ -26,7 +28,9 @@ const pc_cli_command *const pc_cli_commands[] = {
     &pc_cmd_fit,
     &pc_cmd_info,
     &pc_cmd_export,
+#if PC_WITH_FRM
     &pc_cmd_single_particle,
+#endif
     &pc_cmd_plot,
     &pc_cmd_fidelity,
     NULL,

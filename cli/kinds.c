@@ -5,14 +5,18 @@
 #include "cli.h"
 #include "cpl_rank.h"
 #include "dem.h"
+#if PC_WITH_FRM
 #include "frm_single.h"
+#endif
 #include "grid.h"
 #include "sur_fidelity.h"
 
 const pc_cli_kind pc_cli_kinds[] = {
     {"study", "the end-to-end study: grid -> fit -> rank (names a grid and a rank config)", pc_study_cfg_check},
     {"dem", "one DEM oedometer scene", dem_cfg_check},
+#if PC_WITH_FRM /* without the module the kind is unknown, as is its command */
     {"single_particle", "single-particle crushing tests", dem_sp_cfg_check},
+#endif
     {"rank", "ranking of candidate proppants over an operating life (coupling)", cpl_study_cfg_check},
     {"table", "conductivity tables of candidate proppants (coupling)", cpl_study_cfg_check},
     {"grid", "DEM-backed parameter grid (every point validated as a dem scene)", dem_grid_cfg_check},

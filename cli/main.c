@@ -237,9 +237,10 @@ int main(int argc, char **argv)
     return argc < 2 ? PC_EXIT_USAGE : PC_EXIT_OK;
   }
   if (strcmp(argv[1], "--version") == 0) {
-    printf("propcond %s\n%s, %s build, flags: %s\nSUNDIALS %s, GSL %s, HDF5 %s, MPI %s\n", PC_VERSION, PC_COMPILER,
-           PC_BUILD_TYPE, PC_BUILD_FLAGS, PC_SUNDIALS_VERSION, PC_GSL_VERSION, PC_HDF5_VERSION,
-           PC_HAVE_MPI ? "yes" : "no");
+    printf("propcond %s\n%s, %s build, flags: %s\nSUNDIALS %s, GSL %s, HDF5 %s, MPI %s\nfrm: %s\n", PC_VERSION,
+           PC_COMPILER, PC_BUILD_TYPE, PC_BUILD_FLAGS, PC_SUNDIALS_VERSION, PC_GSL_VERSION, PC_HDF5_VERSION,
+           PC_HAVE_MPI ? "yes" : "no",
+           PC_HAVE_FRM ? "yes (FRM breakage module compiled in)" : "no (built with -DPC_FRM=OFF: no breakage)");
     return PC_EXIT_OK;
   }
   if (!pc_cli_find_command(argv[1])) {

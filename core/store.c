@@ -1396,6 +1396,7 @@ pc_status pc_store_write_runinfo(pc_store *st, const char *group, double wall_s,
     PC_TRY(pc_store_attr_str(st, group, kv[i][0], v));
   }
   PC_TRY(pc_store_attr_long(st, group, "mpi", PC_HAVE_MPI));
+  PC_TRY(pc_store_attr_long(st, group, "frm", PC_HAVE_FRM)); /* FRM breakage module compiled in (-DPC_FRM) */
   PC_TRY(pc_store_attr_double(st, group, "wall_time_s", wall_s));
   PC_TRY(pc_store_attr_long(st, group, "seed", seed));
   return PC_OK;
