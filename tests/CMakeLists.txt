@@ -4,6 +4,11 @@
 # and each becomes one ctest test <module>.<name>.<case> (the executable runs
 # the cases named on its command line; all of them when none is named).
 # Shell-level CLI tests are registered by tests/cli/CMakeLists.txt.
+# Tests that need the FRM breakage module say so, and are left out of a
+# -DPC_FRM=OFF build: a file with the line
+#   /* pc-test-requires: frm */        (the whole file; shell tests: # pc-test-requires: frm)
+# and cases named on a line
+#   /* pc-test-cases-frm: case_b */    (those cases only; they stay in pc-test-cases)
 set(PC_TEST_LINK_core pccore)
 set(PC_TEST_LINK_dem pcdem pccore)
 set(PC_TEST_LINK_surrogate pcsur pcdem pccore)
@@ -12,6 +17,10 @@ foreach(mod core dem surrogate coupling)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/test_*.c)
   file(GLOB _helpers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/util_*.c)
   foreach(src ${_srcs})
+    file(STRINGS ${src} _req REGEX "pc-test-requires:[ ]*frm")
+    if(_req AND NOT PC_FRM)
+      continue()
+    endif()
     get_filename_component(_name ${src} NAME_WE)
     string(REGEX REPLACE "^test_" "" _short ${_name})
     set(_exe test_${mod}_${_short})
@@ -24,6 +33,15 @@ foreach(mod core dem surrogate coupling)
     string(REGEX REPLACE ".*pc-test-cases:[ ]*" "" _line "${_line}")
     string(REGEX REPLACE "[ ]*\\*/.*" "" _line "${_line}")
     separate_arguments(_cases UNIX_COMMAND "${_line}")
+    if(NOT PC_FRM)
+      file(STRINGS ${src} _fline REGEX "pc-test-cases-frm:")
+      string(REGEX REPLACE ".*pc-test-cases-frm:[ ]*" "" _fline "${_fline}")
+      string(REGEX REPLACE "[ ]*\\*/.*" "" _fline "${_fline}")
+      separate_arguments(_frm_cases UNIX_COMMAND "${_fline}")
+      if(_frm_cases)
+        list(REMOVE_ITEM _cases ${_frm_cases})
+      endif()
+    endif()
     if(_cases)
       foreach(c ${_cases})
         add_test(NAME ${mod}.${_short}.${c} COMMAND ${_exe} ${c} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,4 +1,5 @@
 # expect: key 'breakage.scheme': unknown
+# requires: frm (the scheme is checked only where breakage can run)
 kind: dem
 seed: 7
 cell:

@@ -2,6 +2,14 @@
 # the build directory as $1 and the source directory as $2.
 file(GLOB _cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.sh)
 foreach(t ${_cli_tests})
+  file(STRINGS ${t} _req REGEX "pc-test-requires:[ ]*frm")
+  if(_req AND NOT PC_FRM)
+    continue() # needs the FRM breakage module (tests/CMakeLists.txt)
+  endif()
+  file(STRINGS ${t} _req REGEX "pc-test-requires:[ ]*no-frm")
+  if(_req AND PC_FRM)
+    continue() # about the build without it
+  endif()
   get_filename_component(_n ${t} NAME_WE)
   string(REGEX REPLACE "^test_" "" _n ${_n})
   add_test(NAME cli.${_n} COMMAND bash ${t} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}

@@ -24,6 +24,10 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 passed=0
 failed=0
+skipped=0
+# a build without the FRM breakage module (-DPC_FRM=OFF) skips the cases marked `requires frm`
+has_frm=1
+"$bin" --version | grep -q '^frm: no' && has_frm=0
 
 # --- the HDF5 files the cases read
 if ! "$bin" dem "$src/configs/tiny-dem.yaml" -o "$tmp/dem.h5" -q >"$tmp/mk.log" 2>&1; then
@@ -63,6 +67,11 @@ subst() {
 
 run_case() {
   [ -n "$name" ] || return 0
+  if [ "$needs_frm" = 1 ] && [ "$has_frm" = 0 ]; then
+    echo "SKIP $name (needs the FRM breakage module; this build has -DPC_FRM=OFF)"
+    skipped=$((skipped + 1))
+    return 0
+  fi
   local why="" rc
   if [ -z "$cmd" ] || [ -z "$want_exit" ]; then
     why="case without 'run' or 'exit'"
@@ -113,11 +122,13 @@ while IFS= read -r l || [ -n "$l" ]; do
     out=$tmp/out-$ncase.h5
     want_exit=""
     want_lines=""
+    needs_frm=0
     cmd=""
     expects=()
     ;;
   "exit "*) want_exit=${l#exit } ;;
   "lines "*) want_lines=${l#lines } ;;
+  "requires frm") needs_frm=1 ;;
   "expect "*) expects+=("${l#expect }") ;;
   "run "*) cmd=${l#run } ;;
   *)
@@ -127,5 +138,5 @@ while IFS= read -r l || [ -n "$l" ]; do
   esac
 done <"$manifest"
 run_case
-echo "$passed passed, $failed failed"
+echo "$passed passed, $failed failed, $skipped skipped"
 [ "$failed" -eq 0 ] && [ "$passed" -gt 0 ]

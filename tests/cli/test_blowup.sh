@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# pc-test-requires: frm (its scenes are breakable, configs/tiny-grid-base.yaml; left out of -DPC_FRM=OFF builds)
 # test_blowup.sh - a DEM run that becomes numerically unstable stops with a
 # message saying what (particle, wall or energy), where (step, strain) and the
 # likely cause, exits 1, and keeps the records up to that point in RUN.h5.partial

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# pc-test-requires: frm (its scenes are breakable, configs/tiny-grid-base.yaml; left out of -DPC_FRM=OFF builds)
 # test_disk_full.sh - a full disk (a small tmpfs; needs root and mount, else
 # skipped with a message): `propcond grid` stops with "no space left on device"
 # (exit 1), the store still reads with h5dump, claims only finished points

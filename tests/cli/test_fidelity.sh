@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# pc-test-requires: frm (its scenes are breakable, configs/tiny-grid-base.yaml; left out of -DPC_FRM=OFF builds)
 # test_fidelity.sh - `propcond fidelity` end to end on configs/tiny-fidelity.yaml:
 # it runs; every listed fidelity has a row with finite numbers; the reference's
 # own error is 0; the reference scene with another seed has an error > 0 (seed

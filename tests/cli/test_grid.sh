@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# pc-test-requires: frm (its scenes are breakable, configs/tiny-grid-base.yaml; left out of -DPC_FRM=OFF builds)
 # test_grid.sh - `propcond grid` on the tiny grid with the real DEM: -j 1 and
 # -j 2 give the same curves, so does mpirun -n 2; SIGKILL in the middle and a
 # rerun leave every point once with the finished ones untouched; a finished

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# pc-test-requires: frm (the guide runs breakable scenes, grids and single-particle tests)
 # test_guide.sh - every command of the user's guide works as written:
 # tools/guide-commands runs the blocks of docs/guide.md marked `<!-- test -->`
 # (tiny configs) in a fresh directory; also checks that the extraction finds

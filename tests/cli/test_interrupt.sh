@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# pc-test-requires: frm (its scenes are breakable, configs/tiny-grid-base.yaml; left out of -DPC_FRM=OFF builds)
 # test_interrupt.sh - SIGINT/SIGTERM stop `propcond grid`, `dem` and `study`
 # cleanly: exit 1 with the message, finished points and the records so far kept
 # and marked incomplete, the store readable by h5dump; a rerun of grid/study

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# pc-test-requires: frm (its scenes are breakable, configs/tiny-grid-base.yaml; left out of -DPC_FRM=OFF builds)
 # test_plot.sh - `propcond plot` on stores made from the tiny configs: every
 # figure of each kind (DEM pair overlaid, grid, surrogate with its grid,
 # ranking, table, single-particle batch, work-precision tables) is a valid PNG

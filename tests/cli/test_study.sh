@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# pc-test-requires: frm (its scenes are breakable, configs/tiny-grid-base.yaml; left out of -DPC_FRM=OFF builds)
 # test_study.sh - `propcond study` end to end on the tiny configs: grid -> fit
 # -> rank from scratch; a second run with nothing changed runs no DEM point and
 # no fit (the surrogate file is not rewritten); a changed grid refits.

@@ -33,9 +33,15 @@ expect check-missing-file 2 "nonexistent.yaml" -- "$P" check "$S/nonexistent.yam
 expect version 0 "SUNDIALS" -- "$P" --version
 
 # The help lists exactly the commands defined in cli/cmd_*.c (their `.name = "..."`), and
-# every one of them: nothing absent, no stub listed.
+# every one of them: nothing absent, no stub listed. A build without the FRM module
+# (--version says "frm: no") leaves out the files marked "pc-requires: frm".
+expect version-frm 0 "^frm: (yes|no)" -- "$P" --version
+srcs=("$S"/cli/cmd_*.c)
+if "$P" --version | grep -q '^frm: no'; then
+  srcs=($(grep -L 'pc-requires: frm' "${srcs[@]}"))
+fi
 listed=$("$P" --help | awk '/^commands:/{f=1;next} /^$/{f=0} f{print $1}' | sort)
-present=$(cat "$S"/cli/cmd_*.c | sed -n 's/^ *\.name *= *"\([^"]*\)".*/\1/p' | sort)
+present=$(cat "${srcs[@]}" | sed -n 's/^ *\.name *= *"\([^"]*\)".*/\1/p' | sort)
 if [ -n "$listed" ] && [ "$listed" = "$present" ]; then pass=$((pass + 1)); else
   fail=$((fail + 1)); echo "FAIL help-lists-commands: listed [$listed] vs sources [$present]"; fi
 # Every listed command answers --help with its usage line.

@@ -8,6 +8,7 @@
 #include "pc_test.h"
 
 /* pc-test-cases: geometry split_direction size_effect weibull_sampling fit_coverage fit_errors */
+/* pc-test-requires: frm (not built with -DPC_FRM=OFF) */
 
 static double dist3(const double a[3], const double b[3])
 {

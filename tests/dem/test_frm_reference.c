@@ -12,6 +12,7 @@
 #include "pc_test.h"
 
 /* pc-test-cases: breakable_vs_unbreakable */
+/* pc-test-requires: frm (not built with -DPC_FRM=OFF) */
 
 static int col(const char *name)
 {

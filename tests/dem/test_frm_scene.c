@@ -14,6 +14,7 @@
 #include "pc_test.h"
 
 /* pc-test-cases: mass_keep mass_remove cycle_series stacked_pair extreme schemes reproducible unbreakable */
+/* pc-test-requires: frm (not built with -DPC_FRM=OFF) */
 
 static void base_params(dem_params *p, long n)
 {

@@ -8,6 +8,7 @@
 #include "pc_test.h"
 
 /* pc-test-cases: deterministic_break batch_fit_coverage errors */
+/* pc-test-requires: frm (not built with -DPC_FRM=OFF) */
 
 static int deterministic_break(void)
 {

@@ -3,6 +3,8 @@
  * their reason, and a run written with dem_run_to_store has the records
  * columns of docs/store.md, its status, snapshots and an XDMF sidecar. */
 /* pc-test-cases: reference_config_resolves impossible_scenes_rejected store_layout */
+/* pc-test-cases-frm: impossible_scenes_rejected */
+/* (its breakage checks need the module: a -DPC_FRM=OFF build refuses breakage instead) */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

@@ -10,6 +10,8 @@
 #include <unistd.h>
 
 /* pc-test-cases: out_of_domain consistency recovers_truth auto_choice two_threads pack_roundtrip store_roundtrip read_grid_store read_runner_store refine_spread alloc_failures */
+/* pc-test-cases-frm: read_runner_store */
+/* (its stored configs are breakable: they resolve as dem scenes only with the FRM module) */
 
 static const double hold_d[] = {0.5e-3}, hold_s[] = {75e6};
 
