@@ -100,13 +100,6 @@ void dem_frm_split_direction(const double n[3], const double hint[3], pc_rng *rn
 
 #endif /* PC_WITH_FRM: pure parts */
 
-/* Checkpoints: the bookkeeping (tables, counters, the draw stream, the
- * location counts) under group g, and back into a scene restored by
- * dem_scene_load (whose strengths it keeps). dem_frm_save is a no-op when
- * breakage never started. */
-pc_status dem_frm_save(const dem_scene *s, pc_store *st, const char *g);
-pc_status dem_frm_load(dem_scene *s, pc_store *st, const char *g);
-
 /* Counters for summaries and tests. */
 typedef struct {
   long events;           /* particles replaced */
@@ -165,6 +158,13 @@ pc_status dem_frm_write(const dem_scene *s, pc_store *st, const char *group);
 
 /* Zeroes *out when breakage never started. */
 void dem_frm_get_stats(const dem_scene *s, dem_frm_stats *out);
+
+/* Checkpoints: the bookkeeping (tables, counters, the draw stream, the
+ * location counts) under group g, and back into a scene restored by
+ * dem_scene_load (whose strengths it keeps). dem_frm_save is a no-op when
+ * breakage never started. */
+pc_status dem_frm_save(const dem_scene *s, pc_store *st, const char *g);
+pc_status dem_frm_load(dem_scene *s, pc_store *st, const char *g);
 #else /* !PC_WITH_FRM: built without the module (-DPC_FRM=OFF) */
 /* Raises PC_ERR_INVALID with DEM_FRM_MISSING on s's context (dem_config.c).
  * Unreachable in practice: dem_scene_create refuses breakage.enabled first. */
@@ -186,6 +186,16 @@ static inline void dem_frm_get_stats(const dem_scene *s, dem_frm_stats *out)
 {
   (void)s;
   *out = (dem_frm_stats){0};
+}
+static inline pc_status dem_frm_save(const dem_scene *s, pc_store *st, const char *g)
+{
+  (void)s, (void)st, (void)g;
+  return PC_OK;
+}
+static inline pc_status dem_frm_load(dem_scene *s, pc_store *st, const char *g)
+{
+  (void)st, (void)g;
+  return dem_frm_unavailable(s);
 }
 #endif /* PC_WITH_FRM */
 

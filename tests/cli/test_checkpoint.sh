@@ -51,7 +51,9 @@ REC=(/run/records /run/snapshots/s00/positions /run/snapshots/s00/velocities /ru
 BRK=(--set breakage.enabled=true --set breakage.sigma0=20MPa --set breakage.strength=weibull
   --set breakage.d_ref=0.6mm --set loading.target_stress=6MPa --set breakage.fines=remove
   --set breakage.min_diameter=0.3mm --set "records.snapshot_stresses=[5 MPa]")
-"$P" dem tiny-dem.yaml -o ab.h5 -q "${BRK[@]}" || bad "breakable reference run failed"
+frm=yes # a build without the FRM module (-DPC_FRM=OFF) skips the breakable case
+"$P" --version | grep -q "frm: no" && frm=no
+[ $frm = yes ] && { "$P" dem tiny-dem.yaml -o ab.h5 -q "${BRK[@]}" || bad "breakable reference run failed"; }
 
 # 1. SIGKILL right after the 4th checkpoint (loading step 1500), then --resume
 PROPCOND_TEST_KILL_AFTER_CHECKPOINT=4 "$P" dem tiny-dem.yaml -o k.h5 -q --set "wall.friction=0.3" \
@@ -67,11 +69,15 @@ else
 fi
 
 # 2. the same with breakage (Weibull draws, fines removed): killed after checkpoint 10 (step 13500)
+if [ $frm = yes ]; then
 PROPCOND_TEST_KILL_AFTER_CHECKPOINT=10 "$P" dem tiny-dem.yaml -o kb.h5 -q "${BRK[@]}" --checkpoint-every 1500 2>kb1.err
 rc=$?
 "$P" dem --resume kb.h5.partial >kb2.out 2>kb2.err
 rc2=$?
-if [ $rc -eq 137 ] && [ $rc2 -eq 0 ] && grep -q "at loading step 13500" kb2.out &&
+fi
+if [ $frm = no ]; then
+  echo "(breakable case skipped: built without FRM)"
+elif [ $rc -eq 137 ] && [ $rc2 -eq 0 ] && grep -q "at loading step 13500" kb2.out &&
   same ab.h5 kb.h5 /run/records /run/breakage/events /run/breakage/series /run/breakage/holds /run/psd/s00; then
   ok "breakable, kill -9 after checkpoint 10: records and breakage tables identical ($("$P" info kb.h5 | grep -m1 '@events'))"
 else

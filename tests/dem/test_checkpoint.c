@@ -6,6 +6,7 @@
  * store that is not a checkpoint, and a checkpoint that cannot be written are
  * refused with their reason. */
 /* pc-test-cases: identity_unbreakable identity_breakable interrupt_then_resume refused */
+/* pc-test-cases-frm: identity_breakable */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
