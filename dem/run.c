@@ -366,7 +366,9 @@ static pc_status write_checkpoint(dem_scene *s, const records *rec, const load_s
   const dem_run_opts *o = ci->o;
   const dem_pack_info *pk = ci->pk;
   pc_store *ck = NULL;
-  pc_status r = pc_store_create(ctx, o->checkpoint_path, &ck);
+  /* the run's own .partial too: after a kill it reads as of the last checkpoint */
+  pc_status r = pc_store_flush(st);
+  if (r == PC_OK) r = pc_store_create(ctx, o->checkpoint_path, &ck);
   if (r == PC_OK) r = pc_store_attr_str(ck, "/", "pc_kind", DEM_CHECKPOINT_KIND);
   if (r == PC_OK) r = pc_store_attr_str(ck, "/", "model_version", DEM_MODEL_VERSION);
   if (r == PC_OK) r = pc_store_copy(ck, "/run", st, group);

@@ -59,13 +59,14 @@ frm=yes # a build without the FRM module (-DPC_FRM=OFF) skips the breakable case
 PROPCOND_TEST_KILL_AFTER_CHECKPOINT=4 "$P" dem tiny-dem.yaml -o k.h5 -q --set "wall.friction=0.3" \
   --checkpoint-every 500 2>k1.err
 rc=$?
+h5dump -H k.h5.partial >/dev/null 2>&1 && h5dump -H k.h5.ckpt >/dev/null 2>&1 && readable=yes || readable=no
 "$P" dem --resume k.h5 >k2.out 2>k2.err
 rc2=$?
-if [ $rc -eq 137 ] && [ $rc2 -eq 0 ] && grep -q "resumed from k.h5.ckpt at loading step 1500" k2.out &&
+if [ $rc -eq 137 ] && [ $readable = yes ] && [ $rc2 -eq 0 ] && grep -q "resumed from k.h5.ckpt at loading step 1500" k2.out &&
   [ ! -e k.h5.ckpt ] && same a.h5 k.h5 "${REC[@]}"; then
-  ok "kill -9 after checkpoint 4: resumed at step 1500, records/snapshot/psd identical, checkpoint removed"
+  ok "kill -9 after checkpoint 4: k.h5.partial and k.h5.ckpt read by h5dump; resumed at step 1500, records/snapshot/psd identical, checkpoint removed"
 else
-  bad "kill-after-checkpoint: rc $rc, resume rc $rc2: $(tr '\n' '|' <k2.err) $(tr '\n' '|' <k2.out)"
+  bad "kill-after-checkpoint: rc $rc, readable $readable, resume rc $rc2: $(tr '\n' '|' <k2.err) $(tr '\n' '|' <k2.out)"
 fi
 
 # 2. the same with breakage (Weibull draws, fines removed): killed after checkpoint 10 (step 13500)
