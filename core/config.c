@@ -376,8 +376,14 @@ const char *pc_cfg_diag(const pc_cfg *cfg, int i)
 }
 void pc_cfg_print_diags(const pc_cfg *cfg, FILE *out)
 {
-  for (int i = 0; cfg && i < cfg->diags.n; i++)
-    fprintf(out ? out : stderr, "%s\n", cfg->diags.v[i]);
+  /* Each distinct problem once: a value checked for several users of it (a
+   * mesh for every candidate) reports the same line each time. The count
+   * (pc_cfg_ndiag) keeps them all: callers compare counts. */
+  for (int i = 0; cfg && i < cfg->diags.n; i++) {
+    int seen = 0;
+    for (int j = 0; j < i && !seen; j++) seen = strcmp(cfg->diags.v[i], cfg->diags.v[j]) == 0;
+    if (!seen) fprintf(out ? out : stderr, "%s\n", cfg->diags.v[i]);
+  }
 }
 
 /* Raise the summary of the diagnostics added since `before` into ctx. */
