@@ -54,6 +54,8 @@ static int run_single(pc_cli_env *env, void *vopts)
   if (o->common.output) {
     pc_store *st = NULL;
     if (pc_store_create(env->ctx, o->common.output, &st) != PC_OK ||
+        pc_store_attr_str(st, "/", "pc_kind", "single_particle") != PC_OK ||
+        pc_store_attr_str(st, "/", "pc_main_table", "/single/tests") != PC_OK ||
         dem_sp_write(st, "/single", &p, res, &fit) != PC_OK ||
         pc_store_write_text(st, "/single/config", pc_cfg_text(cfg)) != PC_OK ||
         pc_store_write_runinfo(st, "/single", wall, p.seed, "ok") != PC_OK) {

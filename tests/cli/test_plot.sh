@@ -54,6 +54,13 @@ figs_ok() {
 "$P" rank "$C/forge-rank.yaml" -o "$T/r.h5" -q >/dev/null 2>"$T/err" || bad "rank: $(tail -3 "$T/err")"
 "$P" table "$C/forge-table.yaml" -o "$T/t.h5" -q >/dev/null 2>"$T/err" || bad "table: $(tail -3 "$T/err")"
 "$P" single-particle "$C/single-particle.yaml" -o "$T/sp.h5" -q >/dev/null 2>"$T/err" || bad "single: $(tail -3 "$T/err")"
+# the batch's store names its kind and main table, as every writer's (docs/store.md)
+if "$P" info "$T/sp.h5" | grep -q "kind single_particle" &&
+  "$P" export "$T/sp.h5" --csv - | head -1 | grep -q "^strength,sigma,force"; then
+  ok "single-particle store: kind single_particle, export prints its tests table"
+else
+  bad "single-particle store: $("$P" info "$T/sp.h5" | head -2 | tr '\n' '|')"
+fi
 
 # --- a DEM pair overlaid ---
 "$P" plot "$T/u.h5" "$T/b.h5" -o "$T/dem" >"$T/out" 2>"$T/err"
