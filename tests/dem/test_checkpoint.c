@@ -4,8 +4,10 @@
  * run; taking checkpoints does not change a run; an interrupted run leaves a
  * checkpoint at the step it stopped; a checkpoint for other parameters, a
  * store that is not a checkpoint, and a checkpoint that cannot be written are
- * refused with their reason. */
-/* pc-test-cases: identity_unbreakable identity_breakable interrupt_then_resume refused */
+ * refused with their reason; and, below the run level, a scene large enough
+ * for the spatial sort and the threaded pair loop (over 4096 particles)
+ * saved, restored and stepped on agrees bit for bit with the original. */
+/* pc-test-cases: identity_unbreakable identity_breakable interrupt_then_resume refused state_roundtrip_large */
 /* pc-test-cases-frm: identity_breakable */
 #include <math.h>
 #include <stdio.h>
@@ -277,6 +279,80 @@ static int refused(void)
   return PC_TEST_RESULT;
 }
 
+/* Every per-particle and per-pair array of two scenes, bit for bit. */
+static void same_scene(const dem_scene *a, const dem_scene *b)
+{
+  CHECK(a->n == b->n && a->npairs == b->npairs, "n %ld/%ld, pairs %ld/%ld", a->n, b->n, a->npairs, b->npairs);
+  if (a->n != b->n || a->npairs != b->npairs) return;
+  size_t n = (size_t)a->n * sizeof(double), np = (size_t)a->npairs * sizeof(double);
+  const double *da[] = {a->x, a->y, a->z, a->vx, a->vy, a->vz, a->wx, a->wy, a->wz, a->fx, a->fy, a->fz, a->tx, a->ty, a->tz, a->xb};
+  const double *db[] = {b->x, b->y, b->z, b->vx, b->vy, b->vz, b->wx, b->wy, b->wz, b->fx, b->fy, b->fz, b->tx, b->ty, b->tz, b->xb};
+  for (size_t k = 0; k < sizeof da / sizeof da[0]; k++) CHECK(memcmp(da[k], db[k], n) == 0, "particle array %zu differs", k);
+  CHECK(memcmp(a->id, b->id, (size_t)a->n * sizeof(long)) == 0, "ids (particle order) differ");
+  CHECK(memcmp(a->nbr_j, b->nbr_j, (size_t)a->npairs * sizeof(long)) == 0, "pair partners differ");
+  for (int c = 0; c < 3; c++) CHECK(memcmp(a->ft[c], b->ft[c], np) == 0, "tangential history %d differs", c);
+  CHECK(memcmp(a->fn, b->fn, np) == 0 && memcmp(a->dn, b->dn, np) == 0, "pair forces/overlaps differ");
+  CHECK(a->time == b->time && a->cnt.steps == b->cnt.steps && a->cnt.nbr_builds == b->cnt.nbr_builds &&
+            a->sorted_at_build == b->sorted_at_build,
+        "scalars: time %.17g/%.17g builds %ld/%ld sorted at %ld/%ld", a->time, b->time, a->cnt.nbr_builds,
+        b->cnt.nbr_builds, a->sorted_at_build, b->sorted_at_build);
+}
+
+/* About 5000 spheres on a lattice in a wide cell, thrown about with random
+ * velocities (so the neighbour list rebuilds often and the spatial sort runs
+ * every DEM_SORT_EVERY rebuilds), on two threads: stepped, saved, restored
+ * into a new scene, and both stepped on through further rebuilds and a sort. */
+static int state_roundtrip_large(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  dem_params p;
+  dem_params_default(&p);
+  p.cell_diameter = 20e-3;
+  p.cell_height = 6e-3;
+  p.threads = 2;
+  p.wall_friction = 0.3;
+  dem_scene *a = NULL, *b = NULL;
+  CHECK(dem_scene_create(&ctx, &p, &a) == PC_OK, "%s", ctx.msg);
+  if (!a) return PC_TEST_RESULT;
+  double r = 0.5 * p.particle_diameter, h = 1.03 * p.particle_diameter;
+  pc_rng rng;
+  pc_rng_seed(&rng, 11);
+  for (double z = r * 1.01; z < a->zp - r; z += h)
+    for (double x = -a->Rc + r; x < a->Rc - r; x += h)
+      for (double y = -a->Rc + r; y < a->Rc - r; y += h) {
+        if (hypot(x, y) > a->Rc - 1.01 * r) continue;
+        double pos[3] = {x, y, z}, vel[3];
+        for (int c = 0; c < 3; c++) vel[c] = 4.0 * (pc_rng_uniform(&rng) - 0.5);
+        CHECK(dem_particles_add(a, pos, vel, NULL, r, -1, 0, NULL) == PC_OK, "%s", ctx.msg);
+      }
+  dem_scene_refresh_sizes(a);
+  CHECK(a->n > DEM_THREAD_MIN_N, "%ld particles: too few for the threaded loop", a->n);
+  CHECK(dem_steps(a, 1900) == PC_OK, "%s", ctx.msg); /* saved between two sorts */
+  long sorted_then = a->sorted_at_build;
+  CHECK(sorted_then > 0 && a->cnt.nbr_builds - sorted_then < DEM_SORT_EVERY - 1,
+        "rebuilds %ld, last sort at %ld: the save should fall well between two sorts", a->cnt.nbr_builds, sorted_then);
+  pc_store *st = NULL;
+  const char *path = DIR "ckpt_state_large.h5";
+  CHECK(pc_store_create(&ctx, path, &st) == PC_OK, "%s", ctx.msg);
+  CHECK(dem_scene_save(a, st, "/scene") == PC_OK, "save: %s", ctx.msg);
+  CHECK(pc_store_commit(&st) == PC_OK, "%s", ctx.msg);
+  CHECK(pc_store_open(&ctx, path, PC_STORE_READ, &st) == PC_OK, "%s", ctx.msg);
+  CHECK(dem_scene_create(&ctx, &p, &b) == PC_OK, "%s", ctx.msg);
+  if (b && st) CHECK(dem_scene_load(b, st, "/scene") == PC_OK, "load: %s", ctx.msg);
+  pc_store_close(&st);
+  if (b) {
+    same_scene(a, b);
+    CHECK(dem_steps(a, 2000) == PC_OK && dem_steps(b, 2000) == PC_OK, "%s", ctx.msg);
+    CHECK(a->sorted_at_build > sorted_then, "no spatial sort after the restore (builds %ld, sorted at %ld)",
+          a->cnt.nbr_builds, a->sorted_at_build);
+    same_scene(a, b);
+  }
+  dem_scene_destroy(&a);
+  dem_scene_destroy(&b);
+  return PC_TEST_RESULT;
+}
+
 int main(int argc, char **argv)
 {
   static const pc_test_case cases[] = {
@@ -284,6 +360,7 @@ int main(int argc, char **argv)
       {"identity_breakable", identity_breakable},
       {"interrupt_then_resume", interrupt_then_resume},
       {"refused", refused},
+      {"state_roundtrip_large", state_roundtrip_large},
   };
-  return pc_test_main(argc, argv, cases, 4);
+  return pc_test_main(argc, argv, cases, 5);
 }
