@@ -69,6 +69,22 @@ else
   bad "kill-after-checkpoint: rc $rc, readable $readable, resume rc $rc2: $(tr '\n' '|' <k2.err) $(tr '\n' '|' <k2.out)"
 fi
 
+# 1b. a resumed run killed again, resumed again: it keeps checkpointing at the first run's
+#     interval (--set overrides come back from the checkpoint too)
+PROPCOND_TEST_KILL_AFTER_CHECKPOINT=3 "$P" dem tiny-dem.yaml -o c.h5 -q --set "wall.friction=0.3" \
+  --checkpoint-every 400 2>/dev/null
+rc=$?
+PROPCOND_TEST_KILL_AFTER_CHECKPOINT=3 "$P" dem --resume c.h5 -q 2>/dev/null
+rc2=$?
+"$P" dem --resume c.h5 >c3.out 2>c3.err
+rc3=$?
+if [ $rc -eq 137 ] && [ $rc2 -eq 137 ] && [ $rc3 -eq 0 ] && grep -q "at loading step 2000" c3.out &&
+  same a.h5 c.h5 "${REC[@]}"; then
+  ok "killed, resumed, killed again, resumed at step 2000: identical"
+else
+  bad "chain: rc $rc/$rc2/$rc3: $(tr '\n' '|' <c3.err)"
+fi
+
 # 2. the same with breakage (Weibull draws, fines removed): killed after checkpoint 10 (step 13500)
 if [ $frm = yes ]; then
 PROPCOND_TEST_KILL_AFTER_CHECKPOINT=10 "$P" dem tiny-dem.yaml -o kb.h5 -q "${BRK[@]}" --checkpoint-every 1500 2>kb1.err
