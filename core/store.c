@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -258,8 +259,26 @@ static pc_status write_format_attrs(pc_store *st)
 
 /* Fresh file at st->open_path (truncate: a stale .partial of an earlier run is
  * replaced, or exclusive: APPEND never clobbers). */
+/* Is `path` locked by another process that writes it (HDF5 takes an
+ * exclusive flock on files it opens for writing)? H5Fcreate(TRUNC) must not
+ * be tried then: libhdf5 1.10 truncates the file before it finds the lock,
+ * which destroys the other process's store (the same run started twice, or a
+ * resume while the run still goes on). */
+static int locked_by_another(const char *path)
+{
+  int fd = open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return 0;
+  int busy = flock(fd, LOCK_EX | LOCK_NB) != 0 && (errno == EWOULDBLOCK || errno == EAGAIN);
+  if (!busy) flock(fd, LOCK_UN);
+  close(fd);
+  return busy;
+}
+
 static pc_status create_file(pc_store *st, unsigned flags)
 {
+  if ((flags & H5F_ACC_TRUNC) && locked_by_another(st->open_path))
+    return pc_raise(st->ctx, PC_ERR_IO, "%s is open in another process (is the same run still going?): left as it is",
+                    st->open_path);
   st->file = H5Fcreate(st->open_path, flags, H5P_DEFAULT, H5P_DEFAULT);
   if (st->file < 0) {
     pc_status s = h5fail(st, "H5Fcreate", st->open_path);

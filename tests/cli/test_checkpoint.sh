@@ -143,6 +143,18 @@ for _ in $(seq 1 600); do # the checkpoint at the start of loading, then a momen
   sleep 0.05
 done
 sleep 0.3
+# a resume (or the same run) started while the run still goes on is refused and leaves the
+# running store alone (libhdf5 would truncate it before noticing the other process's lock)
+size0=$(stat -c %s i.h5.partial 2>/dev/null)
+"$P" dem --resume i.h5 >/dev/null 2>i0.err
+rc0=$?
+size1=$(stat -c %s i.h5.partial 2>/dev/null)
+if [ $rc0 -eq 1 ] && grep -q "i.h5.partial is open in another process" i0.err && [ "${size1:-0}" -ge "${size0:-1}" ] &&
+  [ "${size1:-0}" -gt 0 ]; then
+  ok "resume while the run goes on: exit 1, 'open in another process', its store untouched ($size0 -> $size1 bytes)"
+else
+  bad "concurrent resume: rc $rc0, size $size0 -> $size1: $(tr '\n' '|' <i0.err)"
+fi
 kill -INT $pid 2>/dev/null
 wait $pid
 rc=$?
