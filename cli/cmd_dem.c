@@ -23,7 +23,7 @@ typedef struct {
 
 static const pc_cli_opt dem_cli_opts[] = {
     {0, "checkpoint-every", PC_OPT_INT, offsetof(dem_opts, checkpoint_every), "N",
-     "write a checkpoint RUN.h5.ckpt every N loading steps (and at the start of loading, and on Ctrl-C)"},
+     "write a checkpoint RUN.h5.ckpt every N loading steps and at the start of loading (Ctrl-C always writes one)"},
     {0, "resume", PC_OPT_STRING, offsetof(dem_opts, resume), "RUN.h5",
      "continue the run of RUN.h5 from its last checkpoint RUN.h5.ckpt (no CONFIG: the checkpoint holds it)"},
 };
@@ -212,9 +212,9 @@ static int run_dem(pc_cli_env *env, void *vopts)
       pc_cfg_destroy(&cfg);
       return rc;
     }
-    if (o->checkpoint_every > 0 && exists(ckpath))
-      fprintf(stderr, "propcond dem: note: %s from an earlier run will be replaced (continue that run with "
-                      "`propcond dem --resume %s` instead)\n", ckpath, out);
+    if (exists(ckpath))
+      fprintf(stderr, "propcond dem: note: %s from an earlier run will be replaced or removed (continue that run "
+                      "with `propcond dem --resume %s` instead)\n", ckpath, out);
   }
   const char *kind = pc_cfg_kind(cfg);
   if (!kind || strcmp(kind, "dem") != 0) {
@@ -303,8 +303,8 @@ static int run_dem(pc_cli_env *env, void *vopts)
     pc_cfg_destroy(&cfg);
     return pc_cli_fail(env, "committing the store");
   }
-  /* the run is complete: its checkpoint has served */
-  if ((sum.checkpoints > 0 || o->resume) && exists(ckpath) && unlink(ckpath) != 0)
+  /* the run is complete: its checkpoint (or an earlier run's, now superseded) has served */
+  if (exists(ckpath) && unlink(ckpath) != 0)
     fprintf(stderr, "propcond dem: note: could not remove %s\n", ckpath);
   /* XDMF sidecar next to the store: RUN.xmf for RUN.h5 */
   char xmf[4096];
@@ -345,9 +345,10 @@ const pc_cli_command pc_cmd_dem = {
                    "...), snapshots and size distributions at records.snapshot_stresses, counters and\n"
                    "timers, and RUN.xmf beside RUN.h5 for ParaView. Progress goes to stderr.\n"
                    "With --checkpoint-every N the whole state is saved to RUN.h5.ckpt at the start of\n"
-                   "loading, every N loading steps and on Ctrl-C (atomically: a kill leaves the previous\n"
-                   "checkpoint); --resume RUN.h5 continues from it and ends with the records the\n"
-                   "uninterrupted run gives. The checkpoint is removed once the run is complete.",
+                   "loading and every N loading steps (atomically: a kill leaves the previous checkpoint);\n"
+                   "Ctrl-C or SIGTERM during loading always saves one. --resume RUN.h5 continues from it\n"
+                   "and ends with the records the uninterrupted run gives. The checkpoint is removed once\n"
+                   "the run is complete.",
     .opts = dem_cli_opts,
     .nopts = sizeof dem_cli_opts / sizeof dem_cli_opts[0],
     .opts_size = sizeof(dem_opts),

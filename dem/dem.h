@@ -135,11 +135,12 @@ pc_status dem_run_to_store(pc_ctx *ctx, const dem_params *p, pc_store *st, const
  * its own (pc_kind "dem_checkpoint"): the run group as written so far, the
  * `carry` paths, and under /checkpoint the whole state of the scene, the FRM
  * bookkeeping, the records so far and the loading loop's counters. It is
- * written at the start of loading, every checkpoint_every loading steps and
- * when the run is interrupted, each time to PATH.partial renamed onto PATH,
+ * written at the start of loading and every checkpoint_every loading steps
+ * (when that is > 0), and whenever a checkpoint_path is given, when the run
+ * is interrupted during loading; each time to PATH.partial renamed onto PATH,
  * so a kill at any moment leaves the previous checkpoint or the new one. */
 typedef struct {
-  long checkpoint_every;       /* loading steps between checkpoints; 0: none */
+  long checkpoint_every;       /* loading steps between checkpoints; 0: none (still one on interrupt) */
   const char *checkpoint_path; /* the checkpoint file */
   const char *const *carry;    /* more paths of the store copied into each checkpoint and back on resume
                                   (NULL-terminated; NULL: none) */

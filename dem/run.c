@@ -497,7 +497,8 @@ static pc_status load(dem_scene *s, records *rec, load_state *L, int resumed, pc
   qsort(snaps, (size_t)nsnap, sizeof(double), cmp_double);
   int brk = p->breakage.enabled;
   long check_every = p->breakage.check_every > 0 ? p->breakage.check_every : 1;
-  long ck_every = ci->o && st && ci->o->checkpoint_path ? ci->o->checkpoint_every : 0;
+  int ck_on = ci->o && st && ci->o->checkpoint_path; /* a checkpoint file is named: at least one on interrupt */
+  long ck_every = ck_on ? ci->o->checkpoint_every : 0;
   if (!resumed) {
     L->k = 0;
     L->next_snap = 0;
@@ -544,8 +545,9 @@ static pc_status load(dem_scene *s, records *rec, load_state *L, int resumed, pc
       while (L->next_rec <= strain) L->next_rec += p->strain_increment;
       int stop = cb && cb(ud, "loading", strain, sp, p->target_stress, pc_now() - wall0);
       if (!done && (stop || pc_ctx_interrupted(s->ctx))) {
-        /* a checkpoint here lets --resume go on from this very step */
-        if (ck_every > 0) PC_TRY(write_checkpoint(s, rec, L, st, group, ci, sum));
+        /* a checkpoint here lets --resume go on from this very step (also
+         * without periodic checkpoints: SIGTERM from a batch queue's limit) */
+        if (ck_on) PC_TRY(write_checkpoint(s, rec, L, st, group, ci, sum));
         return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted at strain %.4f, stress %.4g MPa", strain, sp * 1e-6);
       }
     }

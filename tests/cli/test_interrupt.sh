@@ -92,8 +92,9 @@ wait $pid
 rc=$?
 rows=$(h5dump -H -d /run/records "$T/d.h5.partial" 2>/dev/null | sed -n 's/.*DATASPACE  SIMPLE { ( \([0-9]*\), .*/\1/p')
 if [ $rc -eq 1 ] && grep -q "propcond: interrupted" "$T/d.err" && grep -q "records so far are in" "$T/d.err" && [ ! -e "$T/d.h5" ] &&
+  [ -s "$T/d.h5.ckpt" ] && grep -q "propcond dem --resume $T/d.h5" "$T/d.err" &&
   h5dump -a /run/status "$T/d.h5.partial" 2>/dev/null | grep -q '"incomplete: interrupted"' && [ "${rows:-0}" -ge 1 ]; then
-  ok "dem-sigterm: exit 1, d.h5.partial holds $rows records, status incomplete: interrupted, no d.h5"
+  ok "dem-sigterm: exit 1, d.h5.partial holds $rows records, status incomplete: interrupted, no d.h5, a checkpoint d.h5.ckpt to resume from"
 else
   bad "dem-sigterm: rc $rc, rows '${rows:-}', stderr: $(tail -3 "$T/d.err" | tr '\n' '|')"
 fi

@@ -236,10 +236,10 @@ static int interrupt_then_resume(void)
   remove(ck);
   int calls = 0;
   dem_run_opts o = {0};
-  o.checkpoint_every = 1000000, o.checkpoint_path = ck; /* only the start of loading and the interrupt */
+  o.checkpoint_path = ck; /* no periodic checkpoints: only the one on interrupt */
   pc_status r = run_to(&ctx, &p, b, &o, &sb, stop_at, &calls);
   CHECK(r == PC_ERR_INTERRUPTED, "run B: %s (%s)", pc_status_name(r), ctx.msg);
-  CHECK(sb.checkpoints == 2, "checkpoints %ld (start of loading, interrupt)", sb.checkpoints);
+  CHECK(sb.checkpoints == 1, "checkpoints %ld (the interrupt's)", sb.checkpoints);
   long k = attr_long(&ctx, ck, "/checkpoint", "k");
   CHECK(k > 0 && k < sa.steps_load, "interrupt checkpoint at loading step %ld of %ld", k, sa.steps_load);
   CHECK(resume_to(&ctx, &p, ck, c, "resolved: test\n", &sc) == PC_OK, "resume: %s", ctx.msg);
