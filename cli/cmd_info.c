@@ -3,6 +3,7 @@
  * key attributes. Never crashes on foreign or corrupt files: exit 2 with a message. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -265,6 +266,25 @@ static void print_summary(info_walk *w, const char *file)
   } else {
     printf("run:      (no /run group: no run metadata written yet)\n");
   }
+  /* a DEM checkpoint (docs/reliability.md): where it stands and how to go on */
+  char *ck = attr_text(w, "/", "pc_kind");
+  if (ck && strcmp(ck, "dem_checkpoint") == 0 && pc_store_exists(w->st, "/checkpoint")) {
+    long k = -1, every = 0;
+    double strain = NAN;
+    if (pc_store_get_attr_long(w->st, "/checkpoint", "k", &k) == PC_OK &&
+        pc_store_get_attr_long(w->st, "/checkpoint", "checkpoint_every", &every) == PC_OK &&
+        pc_store_get_attr_double(w->st, "/checkpoint", "strain", &strain) == PC_OK) {
+      char run[1024];
+      snprintf(run, sizeof run, "%s", file);
+      size_t n = strlen(run);
+      if (n > 5 && strcmp(run + n - 5, ".ckpt") == 0) run[n - 5] = '\0';
+      printf("checkpoint: loading step %ld, strain %.5f (every %ld steps); continue with propcond dem --resume %s\n",
+             k, strain, every, run);
+    } else {
+      pc_ctx_clear(w->ctx);
+    }
+  }
+  free_text(w->ctx, ck);
   count_points(w);
   /* a grid's summary table, the one `propcond grid` prints at the end (dem/grid.h) */
   char *gk = attr_text(w, "/", "pc_kind");
@@ -289,6 +309,9 @@ static int do_info(pc_cli_env *env, void *vopts)
     if (s == PC_ERR_IO && stat(part, &sb) == 0)
       fprintf(stderr, "propcond: %s exists: the run did not finish (propcond info %s shows what it holds)\n",
               part, part);
+    snprintf(part, sizeof part, "%s.ckpt", file);
+    if (s == PC_ERR_IO && stat(part, &sb) == 0)
+      fprintf(stderr, "propcond: %s exists: continue the run with propcond dem --resume %s\n", part, file);
     return PC_EXIT_USAGE;
   }
   info_walk w = {st, env->ctx, o->all, 0};

@@ -60,6 +60,13 @@ PROPCOND_TEST_KILL_AFTER_CHECKPOINT=4 "$P" dem tiny-dem.yaml -o k.h5 -q --set "w
   --checkpoint-every 500 2>k1.err
 rc=$?
 h5dump -H k.h5.partial >/dev/null 2>&1 && h5dump -H k.h5.ckpt >/dev/null 2>&1 && readable=yes || readable=no
+# info points the way: on the missing store, and on the checkpoint itself
+if "$P" info k.h5 2>&1 | grep -q "k.h5.ckpt exists: continue the run with propcond dem --resume k.h5" &&
+  "$P" info k.h5.ckpt | grep -q "^checkpoint: loading step 1500, .*propcond dem --resume k.h5"; then
+  ok "info on the killed run and on its checkpoint names the resume command"
+else
+  bad "info after the kill: $("$P" info k.h5 2>&1 | tr '\n' '|') $("$P" info k.h5.ckpt | head -3 | tr '\n' '|')"
+fi
 "$P" dem --resume k.h5 >k2.out 2>k2.err
 rc2=$?
 if [ $rc -eq 137 ] && [ $readable = yes ] && [ $rc2 -eq 0 ] && grep -q "resumed from k.h5.ckpt at loading step 1500" k2.out &&
