@@ -80,6 +80,11 @@ void dem_params_default(dem_params *p);
  * Returns PC_ERR_CONFIG when any diagnostic was added. */
 extern const pc_schema dem_schema;
 pc_status dem_params_from_config(pc_cfg *cfg, dem_params *p);
+/* A stored scene's config, for readers of stores whose runs were checked
+ * when they ran (surrogate fitting): the keys and their ranges only, without
+ * the physical checks and without refusing breakage in a build that lacks
+ * the FRM module (-DPC_FRM=OFF), so such a build still reads ON-built stores. */
+pc_status dem_params_read_config(pc_cfg *cfg, dem_params *p);
 /* `check` hook (cli/kinds.c): resolves a dem config into a scratch struct. */
 pc_status dem_cfg_check(pc_cfg *cfg);
 /* Physical consistency of a filled struct; the first problem is raised into

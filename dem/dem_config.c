@@ -274,7 +274,8 @@ pc_status dem_params_check(pc_ctx *ctx, const dem_params *p)
   return PC_OK;
 }
 
-pc_status dem_params_from_config(pc_cfg *cfg, dem_params *p)
+/* The keys and their ranges only (both entry points below). */
+static pc_status resolve_keys(pc_cfg *cfg, dem_params *p)
 {
   dem_params_default(p);
   pc_status s = pc_cfg_resolve(cfg, &dem_schema, "", p);
@@ -285,6 +286,14 @@ pc_status dem_params_from_config(pc_cfg *cfg, dem_params *p)
   }
   /* length checked above */
   memcpy(p->breakage.scheme, p->breakage_scheme, strlen(p->breakage_scheme) + 1);
+  return s;
+}
+
+pc_status dem_params_read_config(pc_cfg *cfg, dem_params *p) { return resolve_keys(cfg, p); }
+
+pc_status dem_params_from_config(pc_cfg *cfg, dem_params *p)
+{
+  pc_status s = resolve_keys(cfg, p);
   if (s != PC_OK) return s;
 #if PC_WITH_FRM
   if (p->breakage.enabled && !dem_frm_scheme_find(p->breakage.scheme)) {

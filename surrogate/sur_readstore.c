@@ -62,7 +62,7 @@ static pc_status inputs_from_config(sur_dataset *ds, pc_store *st, read_ws *ws, 
   pc_cfg *cfg = NULL;
   s = pc_cfg_load_string(ctx, ws->units, cpath, text, &cfg);
   dem_params p;
-  if (s == PC_OK) s = dem_params_from_config(cfg, &p);
+  if (s == PC_OK) s = dem_params_read_config(cfg, &p); /* the run was checked when it ran */
   if (s != PC_OK) {
     char why[PC_MSG_MAX];
     snprintf(why, sizeof why, "%s", cfg && pc_cfg_ndiag(cfg) ? pc_cfg_diag(cfg, 0) : ctx->msg);

@@ -2,7 +2,7 @@
  * resolves to the reference parameters, impossible scenes are rejected with
  * their reason, and a run written with dem_run_to_store has the records
  * columns of docs/store.md, its status, snapshots and an XDMF sidecar. */
-/* pc-test-cases: reference_config_resolves impossible_scenes_rejected store_layout */
+/* pc-test-cases: reference_config_resolves impossible_scenes_rejected store_layout read_stored_config */
 /* pc-test-cases-frm: impossible_scenes_rejected */
 /* (its breakage checks need the module: a -DPC_FRM=OFF build refuses breakage instead) */
 #include <math.h>
@@ -137,12 +137,41 @@ static int store_layout(void)
   return PC_TEST_RESULT;
 }
 
+/* A stored point's config read back for fitting (dem_params_read_config):
+ * its values come through in any build, breakage included; the checking
+ * resolution refuses breakage only in a build without the FRM module. */
+static int read_stored_config(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  pc_units *u = NULL;
+  CHECK(pc_units_create(&ctx, &u) == PC_OK, "%s", ctx.msg);
+  const char *text = "kind: dem\nseed: 3\nparticles:\n  diameter: 0.5 mm\nbreakage:\n  enabled: true\n"
+                     "  sigma0: 120 MPa\n  weibull_m: 5\n";
+  pc_cfg *cfg = NULL;
+  CHECK(pc_cfg_load_string(&ctx, u, "stored.yaml", text, &cfg) == PC_OK, "%s", ctx.msg);
+  dem_params p;
+  if (cfg) {
+    CHECK(dem_params_read_config(cfg, &p) == PC_OK, "read: %s", pc_cfg_ndiag(cfg) ? pc_cfg_diag(cfg, 0) : ctx.msg);
+    CHECK_REL(p.particle_diameter, 0.5e-3, 1e-12);
+    CHECK_REL(p.breakage.sigma0, 120e6, 1e-12);
+    CHECK_REL(p.breakage.weibull_m, 5, 1e-12);
+    CHECK(p.seed == 3 && p.breakage.enabled == 1, "seed %ld, enabled %d", p.seed, p.breakage.enabled);
+    pc_status s = dem_params_from_config(cfg, &p);
+    CHECK(PC_WITH_FRM ? s == PC_OK : s == PC_ERR_CONFIG, "checked resolution: %s", pc_status_name(s));
+  }
+  pc_cfg_destroy(&cfg);
+  pc_units_destroy(&u);
+  return PC_TEST_RESULT;
+}
+
 int main(int argc, char **argv)
 {
   static const pc_test_case cases[] = {
       {"reference_config_resolves", reference_config_resolves},
       {"impossible_scenes_rejected", impossible_scenes_rejected},
       {"store_layout", store_layout},
+      {"read_stored_config", read_stored_config},
   };
-  return pc_test_main(argc, argv, cases, 3);
+  return pc_test_main(argc, argv, cases, 4);
 }
