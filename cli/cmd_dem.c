@@ -23,7 +23,7 @@ typedef struct {
 
 static const pc_cli_opt dem_cli_opts[] = {
     {0, "checkpoint-every", PC_OPT_INT, offsetof(dem_opts, checkpoint_every), "N",
-     "write a checkpoint RUN.h5.ckpt every N loading steps and at the start of loading (Ctrl-C always writes one)"},
+     "write a checkpoint RUN.h5.ckpt every N steps (preparation and loading) and at the start of loading; Ctrl-C always writes one"},
     {0, "resume", PC_OPT_STRING, offsetof(dem_opts, resume), "RUN.h5",
      "continue the run of RUN.h5 from its last checkpoint RUN.h5.ckpt (no CONFIG: the checkpoint holds it)"},
 };
@@ -51,17 +51,33 @@ static int on_progress(void *ud, const char *stage, double strain, double stress
 /* After each checkpoint: a line in verbose mode, and the test hook of
  * tests/cli/test_checkpoint.sh: PROPCOND_TEST_KILL_AFTER_CHECKPOINT=K kills
  * the process with SIGKILL right after the K-th checkpoint (a kill -9 at a
- * known point, where no cleanup code can run). */
+ * known point, where no cleanup code can run); PHASE:K (PHASE preparation or
+ * loading) counts the checkpoints of that phase only. */
 typedef struct {
   int verbose;
   long count, kill_after;
+  char kill_phase[16]; /* "" : any */
 } ckpt_note;
 
-static void on_checkpoint(void *ud, long step, double strain)
+static void ckpt_note_init(ckpt_note *c, int verbose, const char *spec)
+{
+  memset(c, 0, sizeof *c);
+  c->verbose = verbose;
+  if (!spec) return;
+  const char *colon = strchr(spec, ':');
+  if (colon && (size_t)(colon - spec) < sizeof c->kill_phase) {
+    memcpy(c->kill_phase, spec, (size_t)(colon - spec));
+    spec = colon + 1;
+  }
+  c->kill_after = atol(spec);
+}
+
+static void on_checkpoint(void *ud, const char *phase, long step, double strain)
 {
   ckpt_note *c = ud;
+  if (c->verbose) fprintf(stderr, "dem: checkpoint at %s step %ld (strain %.5f)\n", phase, step, strain);
+  if (c->kill_phase[0] && strcmp(c->kill_phase, phase) != 0) return;
   c->count++;
-  if (c->verbose) fprintf(stderr, "dem: checkpoint at loading step %ld (strain %.5f)\n", step, strain);
   if (c->kill_after > 0 && c->count == c->kill_after) raise(SIGKILL);
 }
 
@@ -270,8 +286,8 @@ static int run_dem(pc_cli_env *env, void *vopts)
   d.ctx = env->ctx;
   dem_summary sum;
   static const char *const carry[] = {"/input", NULL};
-  const char *kill_env = getenv("PROPCOND_TEST_KILL_AFTER_CHECKPOINT");
-  ckpt_note cn = {o->common.verbose, 0, kill_env ? atol(kill_env) : 0};
+  ckpt_note cn;
+  ckpt_note_init(&cn, o->common.verbose, getenv("PROPCOND_TEST_KILL_AFTER_CHECKPOINT"));
   dem_run_opts ro = {o->checkpoint_every, ckpath, carry, ck, on_checkpoint, &cn};
   pc_status r = dem_run_to_store_opts(env->ctx, &p, st, "/run", res, on_progress, &d, &ro, &sum);
   free(res);
@@ -326,7 +342,9 @@ static int run_dem(pc_cli_env *env, void *vopts)
            sum.steps_prep + sum.steps_load, sum.steps_prep, sum.steps_load, sum.dt, sum.dt_critical, p.safety_factor);
     printf("dem: wall time %.2f s, loading %.3g particle-steps/s, max inertial number %.3g\n", sum.wall_s,
            sum.particle_steps_per_s, sum.max_inertial);
-    if (sum.resumed_step >= 0) printf("dem: resumed from %s at loading step %ld\n", ckpath, sum.resumed_step);
+    if (sum.resumed_step >= 0)
+      printf("dem: resumed from %s at %s step %ld\n", ckpath, sum.resumed_in_preparation ? "preparation" : "loading",
+             sum.resumed_step);
     if (sum.checkpoints > 0) printf("dem: %ld checkpoints written (removed now that the run is complete)\n", sum.checkpoints);
     printf("dem: wrote %s and %s\n", out, xmf);
   }
@@ -344,9 +362,9 @@ const pc_cli_command pc_cmd_dem = {
                    "strain, platen and base stress, void ratio, Kozeny-Carman permeability, coordination,\n"
                    "...), snapshots and size distributions at records.snapshot_stresses, counters and\n"
                    "timers, and RUN.xmf beside RUN.h5 for ParaView. Progress goes to stderr.\n"
-                   "With --checkpoint-every N the whole state is saved to RUN.h5.ckpt at the start of\n"
-                   "loading and every N loading steps (atomically: a kill leaves the previous checkpoint);\n"
-                   "Ctrl-C or SIGTERM during loading always saves one. --resume RUN.h5 continues from it\n"
+                   "With --checkpoint-every N the whole state is saved to RUN.h5.ckpt every N steps of the\n"
+                   "preparation and of the loading, and at the start of loading (atomically: a kill leaves\n"
+                   "the previous checkpoint); Ctrl-C or SIGTERM always saves one. --resume RUN.h5 continues from it\n"
                    "and ends with the records the uninterrupted run gives. The checkpoint is removed once\n"
                    "the run is complete.",
     .opts = dem_cli_opts,

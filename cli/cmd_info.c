@@ -271,18 +271,24 @@ static void print_summary(info_walk *w, const char *file)
   if (ck && strcmp(ck, "dem_checkpoint") == 0 && pc_store_exists(w->st, "/checkpoint")) {
     long k = -1, every = 0;
     double strain = NAN;
-    if (pc_store_get_attr_long(w->st, "/checkpoint", "k", &k) == PC_OK &&
-        pc_store_get_attr_long(w->st, "/checkpoint", "checkpoint_every", &every) == PC_OK &&
-        pc_store_get_attr_double(w->st, "/checkpoint", "strain", &strain) == PC_OK) {
-      char run[1024];
-      snprintf(run, sizeof run, "%s", file);
-      size_t n = strlen(run);
-      if (n > 5 && strcmp(run + n - 5, ".ckpt") == 0) run[n - 5] = '\0';
+    char run[1024];
+    snprintf(run, sizeof run, "%s", file);
+    size_t n = strlen(run);
+    if (n > 5 && strcmp(run + n - 5, ".ckpt") == 0) run[n - 5] = '\0';
+    char *phase = attr_text(w, "/checkpoint", "phase");
+    int prep = phase && strcmp(phase, "preparation") == 0;
+    free_text(w->ctx, phase);
+    if (prep && pc_store_get_attr_long(w->st, "/checkpoint", "prep_steps", &k) == PC_OK &&
+        pc_store_get_attr_long(w->st, "/checkpoint", "checkpoint_every", &every) == PC_OK)
+      printf("checkpoint: preparation step %ld (every %ld steps); continue with propcond dem --resume %s\n", k, every,
+             run);
+    else if (!prep && pc_store_get_attr_long(w->st, "/checkpoint", "k", &k) == PC_OK &&
+             pc_store_get_attr_long(w->st, "/checkpoint", "checkpoint_every", &every) == PC_OK &&
+             pc_store_get_attr_double(w->st, "/checkpoint", "strain", &strain) == PC_OK)
       printf("checkpoint: loading step %ld, strain %.5f (every %ld steps); continue with propcond dem --resume %s\n",
              k, strain, every, run);
-    } else {
+    else
       pc_ctx_clear(w->ctx);
-    }
   }
   free_text(w->ctx, ck);
   count_points(w);

@@ -113,7 +113,9 @@ typedef struct {
   double particle_steps_per_s; /* (N x steps) / wall time of stepping, 1/s */
   int failed;                /* 1 when the run stopped on an error */
   long checkpoints;          /* checkpoints written by this run */
-  long resumed_step;         /* loading step the run resumed at (-1: not resumed) */
+  long resumed_step;         /* loading step the run resumed at (-1: not resumed), or the preparation
+                                step when resumed_in_preparation */
+  int resumed_in_preparation; /* 1: the checkpoint was taken inside the pack preparation */
 } dem_summary;
 
 /* Progress callback: called after each record row; return non-zero to stop
@@ -140,19 +142,21 @@ pc_status dem_run_to_store(pc_ctx *ctx, const dem_params *p, pc_store *st, const
  * its own (pc_kind "dem_checkpoint"): the run group as written so far, the
  * `carry` paths, and under /checkpoint the whole state of the scene, the FRM
  * bookkeeping, the records so far and the loading loop's counters. It is
- * written at the start of loading and every checkpoint_every loading steps
- * (when that is > 0), and whenever a checkpoint_path is given, when the run
- * is interrupted during loading; each time to PATH.partial renamed onto PATH,
+ * written every checkpoint_every steps of the preparation and of the loading
+ * and at the start of loading (when checkpoint_every > 0), and whenever a
+ * checkpoint_path is given, when the run is interrupted; each time to
+ * PATH.partial renamed onto PATH,
  * so a kill at any moment leaves the previous checkpoint or the new one. */
 typedef struct {
-  long checkpoint_every;       /* loading steps between checkpoints; 0: none (still one on interrupt) */
+  long checkpoint_every;       /* steps between checkpoints (preparation and loading); 0: none (still one on interrupt) */
   const char *checkpoint_path; /* the checkpoint file */
   const char *const *carry;    /* more paths of the store copied into each checkpoint and back on resume
                                   (NULL-terminated; NULL: none) */
   pc_store *resume;            /* an open checkpoint to continue from (its run group and carry paths are
                                   copied into st, nothing is prepared again); NULL: a fresh run */
-  /* called after each checkpoint is in place (may be NULL): loading step, strain */
-  void (*on_checkpoint)(void *ud, long step, double strain);
+  /* called after each checkpoint is in place (may be NULL): phase ("preparation" or "loading"),
+   * the step in that phase, the axial strain (0 in preparation) */
+  void (*on_checkpoint)(void *ud, const char *phase, long step, double strain);
   void *ud;
 } dem_run_opts;
 

@@ -201,6 +201,27 @@ typedef struct {
   int attempts;          /* growth attempts (friction ladder), - */
 } dem_pack_info;
 pc_status dem_pack_prepare(dem_scene *s, dem_pack_info *info);
+/* The preparation as a resumable loop (checkpoints inside it): where it
+ * stands between two steps. With the scene's own state (dem_scene_save) this
+ * is all a resumed preparation needs to go on exactly as it would have. */
+enum { DEM_PREP_START = 0, DEM_PREP_GROW = 1, DEM_PREP_SETTLE = 2, DEM_PREP_SETTLE_LOWERED = 3, DEM_PREP_DONE = 4 };
+typedef struct {
+  double mu;       /* growth friction of the current attempt, - */
+  int tries;       /* attempts finished, - */
+  int stage;       /* DEM_PREP_*: where the current attempt is */
+  double f;        /* radius fraction reached by the growth, - */
+  long k;          /* growth steps of this attempt, - */
+  long settle_k;   /* steps into the current settle, - */
+  long steps;      /* preparation steps so far, - */
+} dem_prep_state;
+/* Called between two steps every `every` preparation steps, and when the
+ * preparation is interrupted (before it returns PC_ERR_INTERRUPTED). */
+typedef pc_status (*dem_prep_hook)(void *ud, const dem_prep_state *ps);
+void dem_prep_state_init(const dem_params *p, dem_prep_state *ps);
+/* dem_pack_prepare from *ps (fresh from dem_prep_state_init, or restored
+ * from a checkpoint together with the scene); hook may be NULL. */
+pc_status dem_pack_prepare_ex(dem_scene *s, dem_pack_info *info, dem_prep_state *ps, long every, dem_prep_hook hook,
+                              void *ud);
 
 /* ---- checkpoints (checkpoint.c) ---- */
 /* Save the whole state of the scene (particles in their order, pair list with

@@ -4,6 +4,7 @@
  * (N and H fix e0), settling, then the contact friction and a second settle
  * under gravity; the platen follows the pack top if the pack sank. */
 #include <math.h>
+#include <string.h>
 
 #include "dem_internal.h"
 
@@ -71,124 +72,192 @@ static pc_status place_cloud(dem_scene *s, long N, double height, double scale)
   return PC_OK;
 }
 
-/* Step until kinetic energy and unbalanced-force ratio are under tolerance. */
-static pc_status settle(dem_scene *s, const char *what, long *steps)
+/* The preparation's own loop state and its checkpoint hook (dem_internal.h). */
+typedef struct {
+  dem_prep_state *ps;
+  long every;          /* steps between checkpoints (0: none) */
+  dem_prep_hook hook;  /* NULL: none */
+  void *ud;
+  long last;           /* ps->steps at the last checkpoint (or at entry) */
+} prep_ctl;
+
+/* Between two steps: a checkpoint when `every` steps have passed since the
+ * last one, or now when stopping (interrupted). Touches nothing of the scene. */
+static pc_status prep_checkpoint(prep_ctl *c, int stopping)
+{
+  if (!c->hook) return PC_OK;
+  if (!stopping && (c->every <= 0 || c->ps->steps / c->every == c->last / c->every)) return PC_OK;
+  c->last = c->ps->steps;
+  return c->hook(c->ud, c->ps);
+}
+
+static pc_status prep_interrupted(dem_scene *s, prep_ctl *c, const char *what)
+{
+  PC_TRY(prep_checkpoint(c, 1));
+  return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted during %s", what);
+}
+
+/* Step until kinetic energy and unbalanced-force ratio are under tolerance;
+ * resumable: ps->settle_k steps of it are already done. */
+static pc_status settle(dem_scene *s, const char *what, prep_ctl *c)
 {
   const dem_params *p = &s->p;
+  dem_prep_state *ps = c->ps;
   double gref = s->g > 0 ? s->g : 9.81;
   double m0 = p->particle_density * DEM_PI / 6.0 * pow(p->particle_diameter, 3);
   double eg = (double)s->n * m0 * gref * p->particle_diameter, eref = eg;
-  for (long k = 0; k < p->pack_max_steps; k += CHECK_EVERY) {
+  while (ps->settle_k < p->pack_max_steps) {
     PC_TRY(dem_steps(s, CHECK_EVERY));
-    *steps += CHECK_EVERY;
-    if (pc_ctx_interrupted(s->ctx)) return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted during %s", what);
+    ps->steps += CHECK_EVERY;
+    ps->settle_k += CHECK_EVERY;
     /* kinetic energy against the larger of the stored elastic energy and the
      * pack's potential energy per diameter of fall */
     eref = s->e_elastic > eg ? s->e_elastic : eg;
     double ke = dem_kinetic_energy(s) / eref, ubf = dem_unbalanced_ratio(s);
-    if (ke < p->pack_ke_tol && ubf < p->pack_ubf_tol) return PC_OK;
+    if (ke < p->pack_ke_tol && ubf < p->pack_ubf_tol) {
+      ps->settle_k = 0;
+      return PC_OK;
+    }
+    if (pc_ctx_interrupted(s->ctx)) return prep_interrupted(s, c, what);
+    PC_TRY(prep_checkpoint(c, 0));
   }
   /* Not settled within the cap: loose packs at near-zero stress keep a few
    * rattlers moving for a long time. Go on, but say so (recorded). */
+  eref = s->e_elastic > eg ? s->e_elastic : eg;
   pc_log(s->ctx, PC_LOG_WARN,
          "%s did not settle within pack.max_steps = %ld (kinetic energy ratio %.3g, tolerance %.3g; "
          "unbalanced-force ratio %.3g, tolerance %.3g); continuing",
          what, p->pack_max_steps, dem_kinetic_energy(s) / eref, p->pack_ke_tol, dem_unbalanced_ratio(s),
          p->pack_ubf_tol);
   s->pack_unsettled++;
+  ps->settle_k = 0;
   return PC_OK;
 }
 
-/* One attempt at growth friction mu_g. *sank is set when the pack settled
- * more than 0.01 in void ratio below the target (not jammed at e0). */
-static pc_status attempt(dem_scene *s, double mu_g, dem_pack_info *info, long *steps, int *sank)
+/* One attempt at growth friction ps->mu, from the stage ps->stage (a resumed
+ * preparation enters where its checkpoint was taken). *sank is set when the
+ * pack settled more than 0.01 in void ratio below the target (not jammed at e0). */
+static pc_status attempt(dem_scene *s, prep_ctl *c, dem_pack_info *info, int *sank)
 {
   const dem_params *p = &s->p;
+  dem_prep_state *ps = c->ps;
   long N = dem_params_count(p);
   double A = DEM_PI * s->Rc * s->Rc;
-  /* start from an empty cell (a retry discards the previous attempt) */
-  s->n = 0;
-  s->npairs = 0;
-  s->nbr_start[0] = 0;
-  s->nbr_dirty = 1;
-  s->f_valid = 0;
-  s->zp = p->cell_height;
-  s->vp = 0;
-  PC_TRY(place_cloud(s, N, p->cell_height, 0.5));
-  /* 1. grow to full size in the closed cell with the growth friction: the
-   * cell volume and N fix the void ratio; the friction decides whether the
-   * grown pack is jammed there (too low: it sinks under gravity). */
-  s->mu = mu_g;
-  s->g = p->gravity * p->pack_gravity_factor;
-  s->alpha = p->damping_local;
-  /* Radii grow by 1/(2 growth_steps) of full size per step, but only while
-   * the mean overlap is under GROW_OVERLAP of the pairs' radius sum: free
-   * particles grow fast, a jammed cloud waits until it has rearranged. After
-   * 20 x growth_steps the growth goes on regardless (the pack is jammed below
-   * full size: it locks in stress, which is recorded as the initial stress). */
-  double f = 0.5, df = 0.5 / (double)p->pack_growth_steps;
-  long k = 0, patient = 20 * p->pack_growth_steps;
-  while (f < 1.0) {
-    if (!s->f_valid || s->mean_overlap < GROW_OVERLAP || k > patient) {
-      f = f + df < 1.0 ? f + df : 1.0;
-      for (long i = 0; i < s->n; i++) s->r[i] = f * s->r_final[i];
+  if (ps->stage == DEM_PREP_START) {
+    /* start from an empty cell (a retry discards the previous attempt) */
+    s->n = 0;
+    s->npairs = 0;
+    s->nbr_start[0] = 0;
+    s->nbr_dirty = 1;
+    s->f_valid = 0;
+    s->zp = p->cell_height;
+    s->vp = 0;
+    PC_TRY(place_cloud(s, N, p->cell_height, 0.5));
+    /* 1. grow to full size in the closed cell with the growth friction: the
+     * cell volume and N fix the void ratio; the friction decides whether the
+     * grown pack is jammed there (too low: it sinks under gravity). */
+    s->mu = ps->mu;
+    s->g = p->gravity * p->pack_gravity_factor;
+    s->alpha = p->damping_local;
+    ps->f = 0.5;
+    ps->k = 0;
+    ps->stage = DEM_PREP_GROW;
+  }
+  if (ps->stage == DEM_PREP_GROW) {
+    /* Radii grow by 1/(2 growth_steps) of full size per step, but only while
+     * the mean overlap is under GROW_OVERLAP of the pairs' radius sum: free
+     * particles grow fast, a jammed cloud waits until it has rearranged. After
+     * 20 x growth_steps the growth goes on regardless (the pack is jammed below
+     * full size: it locks in stress, which is recorded as the initial stress). */
+    double df = 0.5 / (double)p->pack_growth_steps;
+    long patient = 20 * p->pack_growth_steps;
+    while (ps->f < 1.0) {
+      if (!s->f_valid || s->mean_overlap < GROW_OVERLAP || ps->k > patient) {
+        ps->f = ps->f + df < 1.0 ? ps->f + df : 1.0;
+        for (long i = 0; i < s->n; i++) s->r[i] = ps->f * s->r_final[i];
+      }
+      PC_TRY(dem_step(s));
+      ps->steps++;
+      if ((++ps->k & 1023) == 0 && pc_ctx_interrupted(s->ctx)) return prep_interrupted(s, c, "radius growth");
+      if (ps->f < 1.0) PC_TRY(prep_checkpoint(c, 0));
     }
-    PC_TRY(dem_step(s));
-    (*steps)++;
-    if ((++k & 1023) == 0 && pc_ctx_interrupted(s->ctx))
-      return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted during radius growth");
+    if (ps->k > patient) {
+      s->pack_forced_growth++;
+      pc_log(s->ctx, PC_LOG_WARN, "pack: the cloud jammed before full size; grown by force (stress locked in)");
+    }
+    /* 2. the real friction and gravity, settle */
+    s->mu = p->friction;
+    s->g = p->gravity;
+    ps->settle_k = 0;
+    ps->stage = DEM_PREP_SETTLE;
   }
-  if (k > patient) {
-    s->pack_forced_growth++;
-    pc_log(s->ctx, PC_LOG_WARN, "pack: the cloud jammed before full size; grown by force (stress locked in)");
+  if (ps->stage == DEM_PREP_SETTLE) {
+    PC_TRY(settle(s, "the pack", c));
+    /* 3. platen to the top of the pack: if the pack sank under gravity, the
+     * platen follows it down. */
+    double top = dem_pack_top(s);
+    ps->stage = DEM_PREP_DONE;
+    if (top < s->zp) {
+      s->zp = top;
+      ps->settle_k = 0;
+      ps->stage = DEM_PREP_SETTLE_LOWERED;
+    }
   }
-  /* 2. the real friction and gravity, settle */
-  s->mu = p->friction;
-  s->g = p->gravity;
-  PC_TRY(settle(s, "the pack", steps));
-  /* 3. platen to the top of the pack: if the pack sank under gravity, the
-   * platen follows it down. */
-  double top = dem_pack_top(s);
-  if (top < s->zp) {
-    s->zp = top;
-    PC_TRY(settle(s, "the pack under the lowered platen", steps));
+  if (ps->stage == DEM_PREP_SETTLE_LOWERED) {
+    PC_TRY(settle(s, "the pack under the lowered platen", c));
+    ps->stage = DEM_PREP_DONE;
   }
   info->h0 = s->zp;
   info->e0 = A * s->zp / dem_solid_volume(s) - 1.0;
   info->sigma0 = s->wall_f[DEM_WALL_PLATEN] / A;
-  info->growth_friction = mu_g;
+  info->growth_friction = ps->mu;
   *sank = info->e0 < p->void_ratio - 0.01;
-  pc_log(s->ctx, PC_LOG_INFO, "pack: growth friction %g: e0 = %.4f, platen stress %.4g Pa", mu_g, info->e0,
+  pc_log(s->ctx, PC_LOG_INFO, "pack: growth friction %g: e0 = %.4f, platen stress %.4g Pa", ps->mu, info->e0,
          info->sigma0);
+  ps->stage = DEM_PREP_START;
   return PC_OK;
 }
 
-pc_status dem_pack_prepare(dem_scene *s, dem_pack_info *info)
+void dem_prep_state_init(const dem_params *p, dem_prep_state *ps)
+{
+  memset(ps, 0, sizeof *ps);
+  ps->mu = p->pack_friction;
+  ps->stage = DEM_PREP_START;
+}
+
+pc_status dem_pack_prepare_ex(dem_scene *s, dem_pack_info *info, dem_prep_state *ps, long every, dem_prep_hook hook,
+                              void *ud)
 {
   const dem_params *p = &s->p;
   /* Growth friction ladder: start at pack.friction; a pack that sank below
    * the target was not jammed there, so retry with more friction (which
    * jams a looser pack). Deterministic: the RNG stream continues. */
   static const double ladder[] = {0.0, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0};
-  long steps = 0;
-  int sank = 0, tries = 0;
-  double mu = p->pack_friction;
+  prep_ctl c = {ps, every, hook, ud, ps->steps};
+  int sank = 0;
   for (;;) {
-    PC_TRY(attempt(s, mu, info, &steps, &sank));
-    tries++;
+    PC_TRY(attempt(s, &c, info, &sank));
+    ps->tries++;
     if (!sank) break;
     size_t q = 0;
-    while (q < sizeof ladder / sizeof ladder[0] && ladder[q] <= mu) q++;
+    while (q < sizeof ladder / sizeof ladder[0] && ladder[q] <= ps->mu) q++;
     if (q == sizeof ladder / sizeof ladder[0]) break;
-    mu = ladder[q];
+    ps->mu = ladder[q];
   }
   info->e_deposit = info->e0;
-  info->steps = steps;
-  info->attempts = tries;
+  info->steps = ps->steps;
+  info->attempts = ps->tries;
   if (fabs(info->e0 - p->void_ratio) > 0.01)
     return pc_raise(s->ctx, PC_ERR_INVALID,
                     "the pack reached e0 = %.4f, not the target %.4f, after %d growth attempts (friction up to %g): "
                     "this cell cannot hold a pack that loose; lower the target void ratio",
-                    info->e0, p->void_ratio, tries, mu);
+                    info->e0, p->void_ratio, ps->tries, ps->mu);
   return PC_OK;
+}
+
+pc_status dem_pack_prepare(dem_scene *s, dem_pack_info *info)
+{
+  dem_prep_state ps;
+  dem_prep_state_init(&s->p, &ps);
+  return dem_pack_prepare_ex(s, info, &ps, 0, NULL, NULL);
 }

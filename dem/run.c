@@ -360,7 +360,7 @@ typedef struct {
 
 /* Write a checkpoint (dem.h): a new store PATH.partial renamed onto PATH. */
 static pc_status write_checkpoint(dem_scene *s, const records *rec, const load_state *L, pc_store *st,
-                                  const char *group, const ckpt_info *ci, dem_summary *sum)
+                                  const char *group, const ckpt_info *ci, dem_summary *sum, const dem_prep_state *ps)
 {
   pc_ctx *ctx = s->ctx;
   const dem_run_opts *o = ci->o;
@@ -376,6 +376,17 @@ static pc_status write_checkpoint(dem_scene *s, const records *rec, const load_s
     if (pc_store_exists(st, o->carry[i])) r = pc_store_copy(ck, o->carry[i], st, o->carry[i]);
   if (r == PC_OK) r = pc_store_group(ck, CKPT_GROUP);
   if (r == PC_OK && ci->cfg_text) r = pc_store_write_text(ck, CKPT_GROUP "/params_text", ci->cfg_text);
+  if (r == PC_OK) r = pc_store_attr_str(ck, CKPT_GROUP, "phase", ps ? "preparation" : "loading");
+  if (ps) { /* inside the preparation: its loop state, no records yet */
+    struct { const char *k; double v; } pd[] = {{"prep_mu", ps->mu}, {"prep_f", ps->f}};
+    struct { const char *k; long v; } pl[] = {{"prep_tries", ps->tries}, {"prep_stage", ps->stage}, {"prep_k", ps->k},
+                                              {"prep_settle_k", ps->settle_k}, {"prep_steps", ps->steps},
+                                              {"checkpoint_every", o->checkpoint_every}, {"step", s->cnt.steps}};
+    for (size_t i = 0; i < sizeof pd / sizeof pd[0] && r == PC_OK; i++) r = pc_store_attr_double(ck, CKPT_GROUP, pd[i].k, pd[i].v);
+    for (size_t i = 0; i < sizeof pl / sizeof pl[0] && r == PC_OK; i++) r = pc_store_attr_long(ck, CKPT_GROUP, pl[i].k, pl[i].v);
+    if (r == PC_OK) r = dem_scene_save(s, ck, CKPT_GROUP "/scene");
+    goto commit;
+  }
   struct { const char *k; double v; } d[] = {
       {"next_rec", L->next_rec}, {"budget", L->budget}, {"rec_k0", rec->k0}, {"rec_h0", rec->h0},
       {"rec_t0", rec->t0}, {"e0", sum->e0}, {"h0", sum->h0}, {"max_inertial", sum->max_inertial},
@@ -391,6 +402,7 @@ static pc_status write_checkpoint(dem_scene *s, const records *rec, const load_s
     r = pc_store_write_doubles(ck, CKPT_GROUP "/records", "", (size_t)rec->nrec * DEM_NCOLS, rec->rows);
   if (r == PC_OK) r = dem_scene_save(s, ck, CKPT_GROUP "/scene");
   if (r == PC_OK && s->frm) r = dem_frm_save(s, ck, CKPT_GROUP "/frm");
+commit:
   if (r == PC_OK) r = pc_store_commit(&ck);
   pc_store_close(&ck); /* after a failure: the previous checkpoint stays as it was */
   if (r != PC_OK) {
@@ -399,7 +411,12 @@ static pc_status write_checkpoint(dem_scene *s, const records *rec, const load_s
     return pc_raise(ctx, r, "writing the checkpoint %s (the previous one is intact): %s", o->checkpoint_path, m);
   }
   sum->checkpoints++;
-  if (o->on_checkpoint) o->on_checkpoint(o->ud, L->k, (rec->h0 - s->zp) / rec->h0);
+  if (o->on_checkpoint) {
+    if (ps)
+      o->on_checkpoint(o->ud, "preparation", ps->steps, 0.0);
+    else
+      o->on_checkpoint(o->ud, "loading", L->k, (rec->h0 - s->zp) / rec->h0);
+  }
   return PC_OK;
 }
 
@@ -418,8 +435,10 @@ static pc_status ckpt_attr_str_is(pc_ctx *ctx, pc_store *ck, const char *obj, co
 /* Restore a run from the checkpoint o->resume into a new scene *sp, and copy
  * the run group and carry paths of the checkpoint into st. */
 static pc_status resume_from(pc_ctx *ctx, const dem_params *p, pc_store *st, const char *group, const ckpt_info *ci,
-                             dem_scene **sp, records *rec, load_state *L, dem_summary *sum, dem_pack_info *pk)
+                             dem_scene **sp, records *rec, load_state *L, dem_summary *sum, dem_pack_info *pk,
+                             dem_prep_state *ps, int *prep)
 {
+  *prep = 0;
   pc_store *ck = ci->o->resume;
   const char *path = pc_store_path(ck);
   int same = 0;
@@ -447,6 +466,21 @@ static pc_status resume_from(pc_ctx *ctx, const dem_params *p, pc_store *st, con
   PC_TRY(dem_scene_create(ctx, p, sp));
   dem_scene *s = *sp;
   PC_TRY(dem_scene_load(s, ck, CKPT_GROUP "/scene"));
+  int in_prep = 0;
+  PC_TRY(ckpt_attr_str_is(ctx, ck, CKPT_GROUP, "phase", "preparation", &in_prep));
+  if (in_prep) { /* inside the preparation: its loop state; the loading starts afresh after it */
+    struct { const char *k; double *v; } pd[] = {{"prep_mu", &ps->mu}, {"prep_f", &ps->f}};
+    long tries = 0, stage = 0;
+    struct { const char *k; long *v; } pl[] = {{"prep_tries", &tries}, {"prep_stage", &stage}, {"prep_k", &ps->k},
+                                               {"prep_settle_k", &ps->settle_k}, {"prep_steps", &ps->steps}};
+    for (size_t i = 0; i < sizeof pd / sizeof pd[0]; i++) PC_TRY(pc_store_get_attr_double(ck, CKPT_GROUP, pd[i].k, pd[i].v));
+    for (size_t i = 0; i < sizeof pl / sizeof pl[0]; i++) PC_TRY(pc_store_get_attr_long(ck, CKPT_GROUP, pl[i].k, pl[i].v));
+    if (stage <= DEM_PREP_START || stage >= DEM_PREP_DONE || tries < 0 || ps->steps < 0 || s->n < 1 || !(s->dt > 0))
+      return pc_raise(ctx, PC_ERR_FORMAT, "%s: the saved preparation state is not consistent (stage %ld)", path, stage);
+    ps->tries = (int)tries, ps->stage = (int)stage;
+    *prep = 1;
+    return PC_OK;
+  }
   if (s->vp != -p->loading_velocity || !(s->dt > 0) || s->n < 1) /* between loading steps the platen moves */
     return pc_raise(ctx, PC_ERR_FORMAT, "%s: the saved scene is not between two loading steps (platen speed %.4g m/s, "
                     "step %.4g s, %ld particles)", path, s->vp, s->dt, s->n);
@@ -510,7 +544,7 @@ static pc_status load(dem_scene *s, records *rec, load_state *L, int resumed, pc
     double mg = 0; /* potential energy the pack could release falling to the base */
     for (long i = 0; i < s->n; i++) mg += s->m[i] * s->g * s->zp;
     L->budget += mg;
-    if (ck_every > 0) PC_TRY(write_checkpoint(s, rec, L, st, group, ci, sum)); /* keeps the preparation */
+    if (ck_every > 0) PC_TRY(write_checkpoint(s, rec, L, st, group, ci, sum, NULL)); /* keeps the preparation */
   }
   for (;;) {
     pc_status st_step = dem_step(s);
@@ -547,14 +581,31 @@ static pc_status load(dem_scene *s, records *rec, load_state *L, int resumed, pc
       if (!done && (stop || pc_ctx_interrupted(s->ctx))) {
         /* a checkpoint here lets --resume go on from this very step (also
          * without periodic checkpoints: SIGTERM from a batch queue's limit) */
-        if (ck_on) PC_TRY(write_checkpoint(s, rec, L, st, group, ci, sum));
+        if (ck_on) PC_TRY(write_checkpoint(s, rec, L, st, group, ci, sum, NULL));
         return pc_raise(s->ctx, PC_ERR_INTERRUPTED, "interrupted at strain %.4f, stress %.4g MPa", strain, sp * 1e-6);
       }
     }
     if (done) break;
-    if (ck_every > 0 && L->k % ck_every == 0) PC_TRY(write_checkpoint(s, rec, L, st, group, ci, sum));
+    if (ck_every > 0 && L->k % ck_every == 0) PC_TRY(write_checkpoint(s, rec, L, st, group, ci, sum, NULL));
   }
   return PC_OK;
+}
+
+/* Checkpoints from inside the preparation (dem_pack_prepare_ex's hook). */
+typedef struct {
+  dem_scene *s;
+  records *rec;
+  load_state *L;
+  pc_store *st;
+  const char *group;
+  const ckpt_info *ci;
+  dem_summary *sum;
+} prep_ckpt;
+
+static pc_status prep_hook(void *ud, const dem_prep_state *ps)
+{
+  prep_ckpt *c = ud;
+  return write_checkpoint(c->s, c->rec, c->L, c->st, c->group, c->ci, c->sum, ps);
 }
 
 /* The whole run; st may be NULL (nothing written: tests, threads). When rows
@@ -585,18 +636,25 @@ static pc_status run_core(pc_ctx *ctx, const dem_params *p, pc_store *st, const 
     r = PC_ERR_NOMEM;
     goto out;
   }
+  dem_prep_state ps;
+  dem_prep_state_init(p, &ps);
+  int in_prep = 0; /* resumed inside the preparation */
   if (resumed) {
-    r = resume_from(ctx, p, st, group, &ci, &s, &rec, &L, sum, &pk);
+    r = resume_from(ctx, p, st, group, &ci, &s, &rec, &L, sum, &pk, &ps, &in_prep);
     if (r != PC_OK) goto out;
-    sum->resumed_step = L.k;
-  } else {
-    r = dem_scene_create(ctx, p, &s);
+    sum->resumed_step = in_prep ? ps.steps : L.k;
+    sum->resumed_in_preparation = in_prep;
+  }
+  if (!resumed || in_prep) {
+    if (!s) r = dem_scene_create(ctx, p, &s);
     if (r != PC_OK) goto out;
     if (cb && cb(cb_ud, "preparing", 0, 0, p->target_stress, 0)) {
       r = pc_raise(ctx, PC_ERR_INTERRUPTED, "interrupted before preparation");
       goto out;
     }
-    r = dem_pack_prepare(s, &pk);
+    prep_ckpt pc = {s, &rec, &L, st, group, &ci, sum};
+    int ck_on = o && st && o->checkpoint_path;
+    r = dem_pack_prepare_ex(s, &pk, &ps, ck_on ? o->checkpoint_every : 0, ck_on ? prep_hook : NULL, &pc);
     if (r == PC_ERR_UNSTABLE) r = blowup_raise(s, "pack preparation", 0.0, NULL);
     sum->steps_prep = s->cnt.steps;
     sum->e0 = pk.e0;
@@ -626,7 +684,7 @@ static pc_status run_core(pc_ctx *ctx, const dem_params *p, pc_store *st, const 
   }
   ci.step_in = s->cnt.steps;
   double tl0 = pc_now();
-  r = load(s, &rec, &L, resumed, st, group, cb, cb_ud, wall0, &ci, sum);
+  r = load(s, &rec, &L, resumed && !in_prep, st, group, cb, cb_ud, wall0, &ci, sum);
   double tl = pc_now() - tl0;
   sum->steps_load = s->cnt.steps - rec.step0;
   if (tl > 0) sum->particle_steps_per_s = (double)s->n * (double)(s->cnt.steps - ci.step_in) / tl;

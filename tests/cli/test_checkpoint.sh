@@ -56,7 +56,7 @@ frm=yes # a build without the FRM module (-DPC_FRM=OFF) skips the breakable case
 [ $frm = yes ] && { "$P" dem tiny-dem.yaml -o ab.h5 -q "${BRK[@]}" || bad "breakable reference run failed"; }
 
 # 1. SIGKILL right after the 4th checkpoint (loading step 1500), then --resume
-PROPCOND_TEST_KILL_AFTER_CHECKPOINT=4 "$P" dem tiny-dem.yaml -o k.h5 -q --set "wall.friction=0.3" \
+PROPCOND_TEST_KILL_AFTER_CHECKPOINT=loading:4 "$P" dem tiny-dem.yaml -o k.h5 -q --set "wall.friction=0.3" \
   --checkpoint-every 500 2>k1.err
 rc=$?
 h5dump -H k.h5.partial >/dev/null 2>&1 && h5dump -H k.h5.ckpt >/dev/null 2>&1 && readable=yes || readable=no
@@ -76,12 +76,27 @@ else
   bad "kill-after-checkpoint: rc $rc, readable $readable, resume rc $rc2: $(tr '\n' '|' <k2.err) $(tr '\n' '|' <k2.out)"
 fi
 
+# 1a. SIGKILL inside the pack preparation (after its 3rd checkpoint, preparation step 15000,
+#     in the settling), then --resume: the preparation goes on where it was
+PROPCOND_TEST_KILL_AFTER_CHECKPOINT=preparation:3 "$P" dem tiny-dem.yaml -o kp.h5 -q --set "wall.friction=0.3" \
+  --checkpoint-every 5000 2>/dev/null
+rc=$?
+"$P" info kp.h5.ckpt | grep -q "^checkpoint: preparation step 15000 (every 5000 steps)" || bad "info on a preparation checkpoint"
+"$P" dem --resume kp.h5 >kp2.out 2>kp2.err
+rc2=$?
+if [ $rc -eq 137 ] && [ $rc2 -eq 0 ] && grep -q "resumed from kp.h5.ckpt at preparation step 15000" kp2.out &&
+  same a.h5 kp.h5 "${REC[@]}"; then
+  ok "kill -9 inside the preparation (step 15000): resumed there, records/snapshot/psd identical"
+else
+  bad "kill in preparation: rc $rc, resume rc $rc2: $(tr '\n' '|' <kp2.err) $(tr '\n' '|' <kp2.out)"
+fi
+
 # 1b. a resumed run killed again, resumed again: it keeps checkpointing at the first run's
 #     interval (--set overrides come back from the checkpoint too)
-PROPCOND_TEST_KILL_AFTER_CHECKPOINT=3 "$P" dem tiny-dem.yaml -o c.h5 -q --set "wall.friction=0.3" \
+PROPCOND_TEST_KILL_AFTER_CHECKPOINT=loading:3 "$P" dem tiny-dem.yaml -o c.h5 -q --set "wall.friction=0.3" \
   --checkpoint-every 400 2>/dev/null
 rc=$?
-PROPCOND_TEST_KILL_AFTER_CHECKPOINT=3 "$P" dem --resume c.h5 -q 2>/dev/null
+PROPCOND_TEST_KILL_AFTER_CHECKPOINT=loading:3 "$P" dem --resume c.h5 -q 2>/dev/null
 rc2=$?
 "$P" dem --resume c.h5 >c3.out 2>c3.err
 rc3=$?
@@ -94,7 +109,7 @@ fi
 
 # 2. the same with breakage (Weibull draws, fines removed): killed after checkpoint 10 (step 13500)
 if [ $frm = yes ]; then
-PROPCOND_TEST_KILL_AFTER_CHECKPOINT=10 "$P" dem tiny-dem.yaml -o kb.h5 -q "${BRK[@]}" --checkpoint-every 1500 2>kb1.err
+PROPCOND_TEST_KILL_AFTER_CHECKPOINT=loading:10 "$P" dem tiny-dem.yaml -o kb.h5 -q "${BRK[@]}" --checkpoint-every 1500 2>kb1.err
 rc=$?
 "$P" dem --resume kb.h5.partial >kb2.out 2>kb2.err
 rc2=$?
@@ -108,12 +123,12 @@ else
   bad "breakable kill: rc $rc, resume rc $rc2: $(tr '\n' '|' <kb2.err)"
 fi
 
-# 3. SIGKILL at an arbitrary moment of a run that checkpoints every 50 steps (most of
+# 3. SIGKILL at an arbitrary moment of a run that checkpoints every 200 steps (most of
 #    its time is spent writing checkpoints, so the kill usually lands inside one):
 #    the resume uses the last complete checkpoint.
 vel=0.02
 for attempt in 1 2 3; do
-  "$P" dem tiny-dem.yaml -o r.h5 -q --set "loading.velocity=$vel m/s" --checkpoint-every 50 2>/dev/null &
+  "$P" dem tiny-dem.yaml -o r.h5 -q --set "loading.velocity=$vel m/s" --checkpoint-every 200 2>/dev/null &
   pid=$!
   pids+=("$pid")
   for _ in $(seq 1 600); do

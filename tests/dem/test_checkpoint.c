@@ -7,7 +7,7 @@
  * refused with their reason; and, below the run level, a scene large enough
  * for the spatial sort and the threaded pair loop (over 4096 particles)
  * saved, restored and stepped on agrees bit for bit with the original. */
-/* pc-test-cases: identity_unbreakable identity_breakable interrupt_then_resume refused state_roundtrip_large */
+/* pc-test-cases: identity_unbreakable identity_preparation identity_breakable interrupt_then_resume refused state_roundtrip_large */
 /* pc-test-cases-frm: identity_breakable */
 #include <math.h>
 #include <stdio.h>
@@ -32,14 +32,16 @@ static int copy_file(const char *from, const char *to)
 }
 
 typedef struct {
-  const char *ckpt, *saved; /* copy ckpt to saved after the take-th checkpoint */
+  const char *ckpt, *saved; /* copy ckpt to saved after the take-th checkpoint of `phase` */
   long take, count, step_taken;
+  const char *phase;
 } grab;
 
-static void on_ckpt(void *ud, long step, double strain)
+static void on_ckpt(void *ud, const char *phase, long step, double strain)
 {
   grab *g = ud;
   (void)strain;
+  if (strcmp(phase, g->phase) != 0) return;
   if (++g->count == g->take) {
     g->step_taken = step;
     if (!copy_file(g->ckpt, g->saved)) g->step_taken = -2;
@@ -135,8 +137,10 @@ static long attr_long(pc_ctx *ctx, const char *file, const char *obj, const char
 /* Uninterrupted run A; run B with checkpoints, the take-th copied aside;
  * run C resumed from that copy. A, B and C must agree bit for bit on every
  * path in `paths`. Returns the loading step C resumed at. */
-static long identity(const dem_params *p, const char *tag, long every, long take, const char *const *paths)
+static long identity(const dem_params *p, const char *tag, long every, long take, const char *phase,
+                     const char *const *paths)
 {
+  int prep = strcmp(phase, "preparation") == 0;
   pc_ctx ctx;
   pc_ctx_init(&ctx);
   char a[512], b[512], c[512], ck[600], saved[700];
@@ -147,15 +151,17 @@ static long identity(const dem_params *p, const char *tag, long every, long take
   snprintf(saved, sizeof saved, "%s.saved", ck);
   dem_summary sa, sb, sc;
   CHECK(run_to(&ctx, p, a, NULL, &sa, NULL, NULL) == PC_OK, "run A: %s", ctx.msg);
-  grab g = {ck, saved, take, 0, -1};
+  grab g = {ck, saved, take, 0, -1, phase};
   dem_run_opts o = {0};
   o.checkpoint_every = every, o.checkpoint_path = ck, o.on_checkpoint = on_ckpt, o.ud = &g;
   CHECK(run_to(&ctx, p, b, &o, &sb, NULL, NULL) == PC_OK, "run B: %s", ctx.msg);
-  CHECK(g.step_taken == (take - 1) * every, "checkpoint %ld taken at step %ld (B wrote %ld)", take, g.step_taken,
-        sb.checkpoints);
+  /* loading checkpoints at loading steps 0, every, 2 every...; preparation ones once every `every` steps */
+  CHECK(prep ? g.step_taken >= take * every && g.step_taken < take * every + 200 : g.step_taken == (take - 1) * every,
+        "%s checkpoint %ld taken at step %ld (B wrote %ld)", phase, take, g.step_taken, sb.checkpoints);
   CHECK(sb.checkpoints >= take + 1, "B wrote %ld checkpoints, the test needs one after the %ld-th", sb.checkpoints, take);
   CHECK(resume_to(&ctx, p, saved, c, "resolved: test\n", &sc) == PC_OK, "resume C: %s", ctx.msg);
-  CHECK(sc.resumed_step == g.step_taken, "C resumed at %ld", sc.resumed_step);
+  CHECK(sc.resumed_step == g.step_taken && sc.resumed_in_preparation == prep, "C resumed at %s step %ld", 
+        sc.resumed_in_preparation ? "preparation" : "loading", sc.resumed_step);
   CHECK(sa.records == sb.records && sa.records == sc.records && sa.records > 5, "records %ld / %ld / %ld", sa.records,
         sb.records, sc.records);
   CHECK(sa.steps_prep + sa.steps_load == sc.steps_prep + sc.steps_load, "steps %ld+%ld vs %ld+%ld", sa.steps_prep,
@@ -180,8 +186,25 @@ static int identity_unbreakable(void)
   p.snapshot_stresses.v[1] = 2.5e6;
   static const char *const paths[] = {"/run/records", "/run/snapshots/s00/positions", "/run/snapshots/s01/positions",
                                       "/run/snapshots/s01/velocities", "/run/psd/s01", NULL};
-  long k = identity(&p, "u", 600, 4, paths);
+  long k = identity(&p, "u", 600, 4, "loading", paths);
   CHECK(k == 1800, "resumed at %ld", k);
+  return PC_TEST_RESULT;
+}
+
+/* Resumed inside the pack preparation: once in the radius growth (the
+ * tiny scene grows for its first ~4000 steps), once in the settling. */
+static int identity_preparation(void)
+{
+  dem_params p;
+  dem_test_tiny_params(&p);
+  p.wall_friction = 0.3;
+  p.snapshot_stresses.n = 1;
+  p.snapshot_stresses.v[0] = 2.5e6;
+  static const char *const paths[] = {"/run/records", "/run/snapshots/s00/positions", "/run/psd/s00", NULL};
+  long k = identity(&p, "pg", 1000, 2, "preparation", paths);
+  CHECK(k < p.pack_growth_steps, "growth checkpoint at preparation step %ld", k);
+  k = identity(&p, "ps", 10000, 2, "preparation", paths);
+  CHECK(k > 2 * p.pack_growth_steps, "settling checkpoint at preparation step %ld", k);
   return PC_TEST_RESULT;
 }
 
@@ -200,7 +223,7 @@ static int identity_breakable(void)
   p.breakage.fines = DEM_FINES_REMOVE;
   static const char *const paths[] = {"/run/records",         "/run/breakage/events",   "/run/breakage/series",
                                       "/run/breakage/holds",    "/run/breakage/location", NULL};
-  identity(&p, "b", 1500, 10, paths);
+  identity(&p, "b", 1500, 10, "loading", paths);
   /* the resume point lies inside the breakage history: events on both sides */
   pc_ctx ctx;
   pc_ctx_init(&ctx);
@@ -357,10 +380,11 @@ int main(int argc, char **argv)
 {
   static const pc_test_case cases[] = {
       {"identity_unbreakable", identity_unbreakable},
+      {"identity_preparation", identity_preparation},
       {"identity_breakable", identity_breakable},
       {"interrupt_then_resume", interrupt_then_resume},
       {"refused", refused},
       {"state_roundtrip_large", state_roundtrip_large},
   };
-  return pc_test_main(argc, argv, cases, 5);
+  return pc_test_main(argc, argv, cases, 6);
 }
