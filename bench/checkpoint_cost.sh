@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # checkpoint_cost.sh - what `propcond dem --checkpoint-every N` costs a run (docs/reliability.md):
 # runs one dem scene (default configs/reference-unbreakable.yaml) without checkpoints and with
-# checkpoints every N1 and N2 loading steps, alternating, R times each, and prints per variant
+# checkpoints every N1 and N2 steps (preparation and loading), alternating, R times each, and prints per variant
 # the median and min..max wall and CPU time and the number of checkpoints; then the cost of one
 # checkpoint, (median wall with N2 - median wall without) / checkpoints, next to the run-to-run
 # spread it is to be read against, and the size of one checkpoint file (a run killed by the
@@ -10,7 +10,7 @@
 #
 # Usage: bench/checkpoint_cost.sh [-r R] [--every "N1 N2"] [CONFIG]
 #   -r R       repetitions per variant (default 5)
-#   --every    the two intervals in loading steps (default "5000 500")
+#   --every    the two intervals in steps (default "5000 500")
 # Environment: PROPCOND (the executable, default build/propcond).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
