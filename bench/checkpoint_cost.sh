@@ -39,7 +39,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 results=$tmp/results # variant rep wall cpu checkpoints
 : >"$results"
-echo "== $reps x 3 runs of $(basename "$cfg"): no checkpoints, every $n1, every $n2 loading steps;" \
+echo "== $reps x 3 runs of $(basename "$cfg"): no checkpoints, every $n1, every $n2 steps;" \
   "$(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) at start"
 for i in $(seq 1 "$reps"); do
   for v in 0 "$n1" "$n2"; do
