@@ -21,17 +21,10 @@
 
 #include "dem_internal.h"
 
-typedef enum { F_DOUBLE, F_LONG, F_INT } field_type;
-typedef struct {
-  const char *name;
-  size_t off;
-  field_type type;
-} scene_field;
-
-#define FD(f) {#f, offsetof(struct dem_scene, f), F_DOUBLE}
-#define FL(f) {#f, offsetof(struct dem_scene, f), F_LONG}
-#define FI(f) {#f, offsetof(struct dem_scene, f), F_INT}
-static const scene_field scalars[] = {
+#define FD(f) DEM_FIELD(struct dem_scene, f, DEM_F_DOUBLE)
+#define FL(f) DEM_FIELD(struct dem_scene, f, DEM_F_LONG)
+#define FI(f) DEM_FIELD(struct dem_scene, f, DEM_F_INT)
+static const dem_field scalars[] = {
     FL(n), FL(next_id), FL(broken), FL(npairs), FL(sorted_at_build), FL(nbr_version), FL(ncontacts),
     FL(nwcontacts), FL(cnt.steps), FL(cnt.nbr_builds), FL(cnt.nbr_regrow),
     FI(nbr_dirty), FI(pack_forced_growth), FI(pack_unsettled), FI(f_valid),
@@ -41,6 +34,38 @@ static const scene_field scalars[] = {
 #undef FD
 #undef FL
 #undef FI
+
+pc_status dem_fields_save(pc_store *st, const char *g, const void *base, const dem_field *f, size_t n)
+{
+  for (size_t k = 0; k < n; k++) {
+    const char *b = (const char *)base + f[k].off;
+    if (f[k].type == DEM_F_DOUBLE)
+      PC_TRY(pc_store_attr_double(st, g, f[k].name, *(const double *)(const void *)b));
+    else if (f[k].type == DEM_F_LONG)
+      PC_TRY(pc_store_attr_long(st, g, f[k].name, *(const long *)(const void *)b));
+    else
+      PC_TRY(pc_store_attr_long(st, g, f[k].name, *(const int *)(const void *)b));
+  }
+  return PC_OK;
+}
+
+pc_status dem_fields_load(pc_store *st, const char *g, void *base, const dem_field *f, size_t n)
+{
+  for (size_t k = 0; k < n; k++) {
+    char *b = (char *)base + f[k].off;
+    if (f[k].type == DEM_F_DOUBLE) {
+      PC_TRY(pc_store_get_attr_double(st, g, f[k].name, (double *)(void *)b));
+    } else {
+      long v = 0;
+      PC_TRY(pc_store_get_attr_long(st, g, f[k].name, &v));
+      if (f[k].type == DEM_F_LONG)
+        *(long *)(void *)b = v;
+      else
+        *(int *)(void *)b = (int)v;
+    }
+  }
+  return PC_OK;
+}
 
 /* Per-particle double arrays (n each), by name; the same set that
  * dem_particles_reserve grows and dem_particles_sort permutes. */
@@ -114,17 +139,7 @@ pc_status dem_scene_save(const dem_scene *s, pc_store *st, const char *g)
 {
   pc_ctx *ctx = s->ctx;
   PC_TRY(pc_store_group(st, g));
-  for (size_t k = 0; k < sizeof scalars / sizeof scalars[0]; k++) {
-    const char *base = (const char *)s + scalars[k].off;
-    pc_status r;
-    if (scalars[k].type == F_DOUBLE)
-      r = pc_store_attr_double(st, g, scalars[k].name, *(const double *)(const void *)base);
-    else if (scalars[k].type == F_LONG)
-      r = pc_store_attr_long(st, g, scalars[k].name, *(const long *)(const void *)base);
-    else
-      r = pc_store_attr_long(st, g, scalars[k].name, *(const int *)(const void *)base);
-    PC_TRY(r);
-  }
+  PC_TRY(dem_fields_save(st, g, s, scalars, sizeof scalars / sizeof scalars[0]));
   long rng[4];
   memcpy(rng, s->rng.s, sizeof rng); /* the xoshiro words, bit for bit */
   PC_TRY(save_longs(st, g, "rng", 4, rng));
@@ -166,19 +181,7 @@ pc_status dem_scene_load(dem_scene *s, pc_store *st, const char *g)
     return pc_raise(ctx, PC_ERR_FORMAT, "checkpoint: %s holds %ld particles and %ld pairs", g, n, np);
   PC_TRY(dem_particles_reserve(s, n));
   PC_TRY(dem_scene_reserve_pairs(s, np));
-  for (size_t k = 0; k < sizeof scalars / sizeof scalars[0]; k++) {
-    char *base = (char *)s + scalars[k].off;
-    if (scalars[k].type == F_DOUBLE) {
-      PC_TRY(pc_store_get_attr_double(st, g, scalars[k].name, (double *)(void *)base));
-    } else {
-      long v = 0;
-      PC_TRY(pc_store_get_attr_long(st, g, scalars[k].name, &v));
-      if (scalars[k].type == F_LONG)
-        *(long *)(void *)base = v;
-      else
-        *(int *)(void *)base = (int)v;
-    }
-  }
+  PC_TRY(dem_fields_load(st, g, s, scalars, sizeof scalars / sizeof scalars[0]));
   long rng[4];
   PC_TRY(load_longs(s, st, g, "rng", 4, rng, NULL));
   memcpy(s->rng.s, rng, sizeof rng);

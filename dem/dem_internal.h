@@ -10,6 +10,8 @@
  * history ft[.][k] and the last normal force fn[k]. */
 #ifndef DEM_INTERNAL_H
 #define DEM_INTERNAL_H
+#include <stddef.h>
+
 #include "dem.h"
 
 #define DEM_PI 3.14159265358979323846
@@ -224,6 +226,19 @@ pc_status dem_pack_prepare_ex(dem_scene *s, dem_pack_info *info, dem_prep_state 
                               void *ud);
 
 /* ---- checkpoints (checkpoint.c) ---- */
+/* A scalar of a struct saved as an attribute of a checkpoint group: the
+ * tables of the scene, the FRM bookkeeping and the run loops are lists of
+ * these, saved and loaded by the same two functions (one list per struct,
+ * so the names written and read cannot drift apart). */
+typedef enum { DEM_F_DOUBLE, DEM_F_LONG, DEM_F_INT } dem_field_type;
+typedef struct {
+  const char *name;
+  size_t off;          /* offsetof in the struct */
+  dem_field_type type;
+} dem_field;
+#define DEM_FIELD(T, f, type) {#f, offsetof(T, f), type}
+pc_status dem_fields_save(pc_store *st, const char *g, const void *base, const dem_field *f, size_t n);
+pc_status dem_fields_load(pc_store *st, const char *g, void *base, const dem_field *f, size_t n);
 /* Save the whole state of the scene (particles in their order, pair list with
  * histories, wall histories, forces of the current state, build positions,
  * RNG, scalars) under group g, and restore it into a scene created from the

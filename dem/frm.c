@@ -641,14 +641,9 @@ pc_status dem_frm_write(const dem_scene *s, pc_store *st, const char *group)
  * progress then (dem_frm_check returns with the platen moving again), so the
  * tables, counters, the stream of strength draws and the per-particle
  * strengths are the whole state. The candidate list is scratch of one check. */
-typedef struct {
-  const char *name;
-  size_t off;
-  int is_long;
-} frm_field;
-#define SD(f) {#f, offsetof(struct dem_frm_state, f), 0}
-#define SL(f) {#f, offsetof(struct dem_frm_state, f), 1}
-static const frm_field frm_fields[] = {
+#define SD(f) DEM_FIELD(struct dem_frm_state, f, DEM_F_DOUBLE)
+#define SL(f) DEM_FIELD(struct dem_frm_state, f, DEM_F_LONG)
+static const dem_field frm_fields[] = {
     SD(h0), SD(area), SD(de_sum), SL(round), SL(st.events), SL(st.rounds), SL(st.checks), SL(st.cap_hits),
     SL(st.hold_cycles), SL(st.fines_removed), SD(st.v_initial), SD(st.v_fines), SD(st.v_solid),
     SD(st.first_strain), SD(st.first_stress), SD(st.de_mean), SD(st.de_max), SD(st.ubf_last),
@@ -662,11 +657,7 @@ pc_status dem_frm_save(const dem_scene *s, pc_store *st, const char *g)
   if (!F) return PC_OK;
   char p[600];
   PC_TRY(pc_store_group(st, g));
-  for (size_t k = 0; k < sizeof frm_fields / sizeof frm_fields[0]; k++) {
-    const char *b = (const char *)F + frm_fields[k].off;
-    PC_TRY(frm_fields[k].is_long ? pc_store_attr_long(st, g, frm_fields[k].name, *(const long *)(const void *)b)
-                                 : pc_store_attr_double(st, g, frm_fields[k].name, *(const double *)(const void *)b));
-  }
+  PC_TRY(dem_fields_save(st, g, F, frm_fields, sizeof frm_fields / sizeof frm_fields[0]));
   PC_TRY(pc_store_attr_str(st, g, "scheme", F->scheme->name));
   long words[4 + 4 * FRM_NBIN];
   memcpy(words, F->rng.s, 4 * sizeof(long));
@@ -705,13 +696,7 @@ pc_status dem_frm_load(dem_scene *s, pc_store *st, const char *g)
   int same = strcmp(scheme, F->scheme->name) == 0;
   pc_free(ctx, scheme, strlen(scheme) + 1);
   if (!same) return pc_raise(ctx, PC_ERR_FORMAT, "checkpoint: %s was written with another breakage scheme", g);
-  for (size_t k = 0; k < sizeof frm_fields / sizeof frm_fields[0]; k++) {
-    char *b = (char *)F + frm_fields[k].off;
-    if (frm_fields[k].is_long)
-      PC_TRY(pc_store_get_attr_long(st, g, frm_fields[k].name, (long *)(void *)b));
-    else
-      PC_TRY(pc_store_get_attr_double(st, g, frm_fields[k].name, (double *)(void *)b));
-  }
+  PC_TRY(dem_fields_load(st, g, F, frm_fields, sizeof frm_fields / sizeof frm_fields[0]));
   size_t m = 0;
   long *w = NULL;
   snprintf(p, sizeof p, "%s/words", g);

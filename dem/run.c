@@ -4,6 +4,7 @@
  * snapshots and size distributions at chosen stresses, and the store layout
  * of docs/dem.md. The breakage hook is called from the loading loop only. */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -348,15 +349,46 @@ typedef struct {
   double budget;    /* blow-up guard: energy the run was given, J */
 } load_state;
 
+/* What a checkpoint keeps of the loops besides the scene (names as in the
+ * checkpoint's /checkpoint attributes, docs/reliability.md). */
+static const dem_field load_fields[] = {{"k", offsetof(load_state, k), DEM_F_LONG},
+                                        {"next_rec", offsetof(load_state, next_rec), DEM_F_DOUBLE},
+                                        {"next_snap", offsetof(load_state, next_snap), DEM_F_INT},
+                                        {"budget", offsetof(load_state, budget), DEM_F_DOUBLE}};
+static const dem_field rec_fields[] = {{"records", offsetof(records, nrec), DEM_F_LONG},
+                                       {"rec_k0", offsetof(records, k0), DEM_F_DOUBLE},
+                                       {"rec_step0", offsetof(records, step0), DEM_F_LONG},
+                                       {"rec_h0", offsetof(records, h0), DEM_F_DOUBLE},
+                                       {"rec_t0", offsetof(records, t0), DEM_F_DOUBLE}};
+static const dem_field sum_fields[] = {{"e0", offsetof(dem_summary, e0), DEM_F_DOUBLE},
+                                       {"h0", offsetof(dem_summary, h0), DEM_F_DOUBLE},
+                                       {"max_inertial", offsetof(dem_summary, max_inertial), DEM_F_DOUBLE},
+                                       {"steps_prep", offsetof(dem_summary, steps_prep), DEM_F_LONG}};
+static const dem_field pack_fields[] = {{"pack_sigma0", offsetof(dem_pack_info, sigma0), DEM_F_DOUBLE},
+                                        {"pack_growth_friction", offsetof(dem_pack_info, growth_friction), DEM_F_DOUBLE},
+                                        {"pack_attempts", offsetof(dem_pack_info, attempts), DEM_F_INT}};
+static const dem_field prep_fields[] = {{"prep_mu", offsetof(dem_prep_state, mu), DEM_F_DOUBLE},
+                                        {"prep_tries", offsetof(dem_prep_state, tries), DEM_F_INT},
+                                        {"prep_stage", offsetof(dem_prep_state, stage), DEM_F_INT},
+                                        {"prep_f", offsetof(dem_prep_state, f), DEM_F_DOUBLE},
+                                        {"prep_k", offsetof(dem_prep_state, k), DEM_F_LONG},
+                                        {"prep_settle_k", offsetof(dem_prep_state, settle_k), DEM_F_LONG},
+                                        {"prep_steps", offsetof(dem_prep_state, steps), DEM_F_LONG}};
+#define NF(t) (sizeof t / sizeof t[0])
+
 /* What a checkpoint needs from run_core besides the scene and the loop. */
 typedef struct {
-  const dem_run_opts *o;  /* NULL or checkpoint_every 0: no checkpoints */
+  const dem_run_opts *o;  /* NULL: no checkpoints (see ckpt_on) */
   const char *cfg_text;   /* resolved parameters, compared on resume */
   const dem_pack_info *pk;
   long step_in;           /* scene step count when this process began loading */
 } ckpt_info;
 
 #define CKPT_GROUP "/checkpoint"
+
+/* A checkpoint file is named: checkpoints every o->checkpoint_every steps
+ * when that is > 0, and one whenever the run is interrupted. */
+static int ckpt_on(const dem_run_opts *o, const pc_store *st) { return o && st && o->checkpoint_path; }
 
 /* Write a checkpoint (dem.h): a new store PATH.partial renamed onto PATH. */
 static pc_status write_checkpoint(dem_scene *s, const records *rec, const load_state *L, pc_store *st,
@@ -377,32 +409,22 @@ static pc_status write_checkpoint(dem_scene *s, const records *rec, const load_s
   if (r == PC_OK) r = pc_store_group(ck, CKPT_GROUP);
   if (r == PC_OK && ci->cfg_text) r = pc_store_write_text(ck, CKPT_GROUP "/params_text", ci->cfg_text);
   if (r == PC_OK) r = pc_store_attr_str(ck, CKPT_GROUP, "phase", ps ? "preparation" : "loading");
-  if (ps) { /* inside the preparation: its loop state, no records yet */
-    struct { const char *k; double v; } pd[] = {{"prep_mu", ps->mu}, {"prep_f", ps->f}};
-    struct { const char *k; long v; } pl[] = {{"prep_tries", ps->tries}, {"prep_stage", ps->stage}, {"prep_k", ps->k},
-                                              {"prep_settle_k", ps->settle_k}, {"prep_steps", ps->steps},
-                                              {"checkpoint_every", o->checkpoint_every}, {"step", s->cnt.steps}};
-    for (size_t i = 0; i < sizeof pd / sizeof pd[0] && r == PC_OK; i++) r = pc_store_attr_double(ck, CKPT_GROUP, pd[i].k, pd[i].v);
-    for (size_t i = 0; i < sizeof pl / sizeof pl[0] && r == PC_OK; i++) r = pc_store_attr_long(ck, CKPT_GROUP, pl[i].k, pl[i].v);
-    if (r == PC_OK) r = dem_scene_save(s, ck, CKPT_GROUP "/scene");
-    goto commit;
-  }
-  struct { const char *k; double v; } d[] = {
-      {"next_rec", L->next_rec}, {"budget", L->budget}, {"rec_k0", rec->k0}, {"rec_h0", rec->h0},
-      {"rec_t0", rec->t0}, {"e0", sum->e0}, {"h0", sum->h0}, {"max_inertial", sum->max_inertial},
-      {"pack_sigma0", pk->sigma0}, {"pack_growth_friction", pk->growth_friction},
-      {"strain", (rec->h0 - s->zp) / rec->h0}};
-  struct { const char *k; long v; } l[] = {
-      {"k", L->k}, {"next_snap", L->next_snap}, {"rec_step0", rec->step0}, {"records", rec->nrec},
-      {"steps_prep", sum->steps_prep}, {"pack_attempts", pk->attempts}, {"checkpoint_every", o->checkpoint_every},
-      {"step", s->cnt.steps}};
-  for (size_t i = 0; i < sizeof d / sizeof d[0] && r == PC_OK; i++) r = pc_store_attr_double(ck, CKPT_GROUP, d[i].k, d[i].v);
-  for (size_t i = 0; i < sizeof l / sizeof l[0] && r == PC_OK; i++) r = pc_store_attr_long(ck, CKPT_GROUP, l[i].k, l[i].v);
-  if (r == PC_OK)
-    r = pc_store_write_doubles(ck, CKPT_GROUP "/records", "", (size_t)rec->nrec * DEM_NCOLS, rec->rows);
+  /* for readers (info): where it stands */
+  if (r == PC_OK) r = pc_store_attr_long(ck, CKPT_GROUP, "checkpoint_every", o->checkpoint_every);
+  if (r == PC_OK) r = pc_store_attr_long(ck, CKPT_GROUP, "step", s->cnt.steps);
   if (r == PC_OK) r = dem_scene_save(s, ck, CKPT_GROUP "/scene");
-  if (r == PC_OK && s->frm) r = dem_frm_save(s, ck, CKPT_GROUP "/frm");
-commit:
+  if (ps) { /* inside the preparation: its loop state, no records yet */
+    if (r == PC_OK) r = dem_fields_save(ck, CKPT_GROUP, ps, prep_fields, NF(prep_fields));
+  } else {
+    if (r == PC_OK) r = pc_store_attr_double(ck, CKPT_GROUP, "strain", (rec->h0 - s->zp) / rec->h0);
+    if (r == PC_OK) r = dem_fields_save(ck, CKPT_GROUP, L, load_fields, NF(load_fields));
+    if (r == PC_OK) r = dem_fields_save(ck, CKPT_GROUP, rec, rec_fields, NF(rec_fields));
+    if (r == PC_OK) r = dem_fields_save(ck, CKPT_GROUP, sum, sum_fields, NF(sum_fields));
+    if (r == PC_OK) r = dem_fields_save(ck, CKPT_GROUP, pk, pack_fields, NF(pack_fields));
+    if (r == PC_OK)
+      r = pc_store_write_doubles(ck, CKPT_GROUP "/records", "", (size_t)rec->nrec * DEM_NCOLS, rec->rows);
+    if (r == PC_OK && s->frm) r = dem_frm_save(s, ck, CKPT_GROUP "/frm");
+  }
   if (r == PC_OK) r = pc_store_commit(&ck);
   pc_store_close(&ck); /* after a failure: the previous checkpoint stays as it was */
   if (r != PC_OK) {
@@ -469,47 +491,36 @@ static pc_status resume_from(pc_ctx *ctx, const dem_params *p, pc_store *st, con
   int in_prep = 0;
   PC_TRY(ckpt_attr_str_is(ctx, ck, CKPT_GROUP, "phase", "preparation", &in_prep));
   if (in_prep) { /* inside the preparation: its loop state; the loading starts afresh after it */
-    struct { const char *k; double *v; } pd[] = {{"prep_mu", &ps->mu}, {"prep_f", &ps->f}};
-    long tries = 0, stage = 0;
-    struct { const char *k; long *v; } pl[] = {{"prep_tries", &tries}, {"prep_stage", &stage}, {"prep_k", &ps->k},
-                                               {"prep_settle_k", &ps->settle_k}, {"prep_steps", &ps->steps}};
-    for (size_t i = 0; i < sizeof pd / sizeof pd[0]; i++) PC_TRY(pc_store_get_attr_double(ck, CKPT_GROUP, pd[i].k, pd[i].v));
-    for (size_t i = 0; i < sizeof pl / sizeof pl[0]; i++) PC_TRY(pc_store_get_attr_long(ck, CKPT_GROUP, pl[i].k, pl[i].v));
-    if (stage <= DEM_PREP_START || stage >= DEM_PREP_DONE || tries < 0 || ps->steps < 0 || s->n < 1 || !(s->dt > 0))
-      return pc_raise(ctx, PC_ERR_FORMAT, "%s: the saved preparation state is not consistent (stage %ld)", path, stage);
-    ps->tries = (int)tries, ps->stage = (int)stage;
+    PC_TRY(dem_fields_load(ck, CKPT_GROUP, ps, prep_fields, NF(prep_fields)));
+    if (ps->stage <= DEM_PREP_START || ps->stage >= DEM_PREP_DONE || ps->tries < 0 || ps->steps < 0 || s->n < 1 ||
+        !(s->dt > 0))
+      return pc_raise(ctx, PC_ERR_FORMAT, "%s: the saved preparation state is not consistent (stage %d)", path,
+                      ps->stage);
     *prep = 1;
     return PC_OK;
   }
   if (s->vp != -p->loading_velocity || !(s->dt > 0) || s->n < 1) /* between loading steps the platen moves */
     return pc_raise(ctx, PC_ERR_FORMAT, "%s: the saved scene is not between two loading steps (platen speed %.4g m/s, "
                     "step %.4g s, %ld particles)", path, s->vp, s->dt, s->n);
-  if (pc_store_exists(ck, CKPT_GROUP "/frm")) {
-    if (!p->breakage.enabled)
-      return pc_raise(ctx, PC_ERR_FORMAT, "%s holds breakage state but the run has breakage off", path);
-    PC_TRY(dem_frm_load(s, ck, CKPT_GROUP "/frm"));
-  } else if (p->breakage.enabled) {
-    PC_TRY(dem_frm_begin(s)); /* cannot happen for checkpoints this code writes: bookkeeping starts with loading */
-  }
-  struct { const char *k; double *v; } d[] = {
-      {"next_rec", &L->next_rec}, {"budget", &L->budget}, {"rec_k0", &rec->k0}, {"rec_h0", &rec->h0},
-      {"rec_t0", &rec->t0}, {"e0", &sum->e0}, {"h0", &sum->h0}, {"max_inertial", &sum->max_inertial},
-      {"pack_sigma0", &pk->sigma0}, {"pack_growth_friction", &pk->growth_friction}};
-  long next_snap = 0, nrec = 0, attempts = 0;
-  struct { const char *k; long *v; } l[] = {{"k", &L->k},         {"next_snap", &next_snap},
-                                            {"rec_step0", &rec->step0}, {"records", &nrec},
-                                            {"steps_prep", &sum->steps_prep}, {"pack_attempts", &attempts}};
-  for (size_t i = 0; i < sizeof d / sizeof d[0]; i++) PC_TRY(pc_store_get_attr_double(ck, CKPT_GROUP, d[i].k, d[i].v));
-  for (size_t i = 0; i < sizeof l / sizeof l[0]; i++) PC_TRY(pc_store_get_attr_long(ck, CKPT_GROUP, l[i].k, l[i].v));
-  L->next_snap = (int)next_snap;
-  pk->attempts = (int)attempts;
+  /* breakage bookkeeping starts with the loading, so a loading checkpoint of a breakable run has it */
+  int has_frm = pc_store_exists(ck, CKPT_GROUP "/frm");
+  if (has_frm != (p->breakage.enabled != 0))
+    return pc_raise(ctx, PC_ERR_FORMAT, "%s: breakage state %s but the run has breakage %s", path,
+                    has_frm ? "present" : "missing", p->breakage.enabled ? "on" : "off");
+  if (has_frm) PC_TRY(dem_frm_load(s, ck, CKPT_GROUP "/frm"));
+  PC_TRY(dem_fields_load(ck, CKPT_GROUP, L, load_fields, NF(load_fields)));
+  PC_TRY(dem_fields_load(ck, CKPT_GROUP, sum, sum_fields, NF(sum_fields)));
+  PC_TRY(dem_fields_load(ck, CKPT_GROUP, pk, pack_fields, NF(pack_fields)));
+  PC_TRY(dem_fields_load(ck, CKPT_GROUP, rec, rec_fields, NF(rec_fields)));
+  long nrec = rec->nrec; /* the rows' count, set once they are read and checked */
+  rec->nrec = 0;
   pk->e0 = sum->e0, pk->h0 = sum->h0;
   size_t m = 0;
   double *v = NULL;
   PC_TRY(pc_store_read_doubles(ck, CKPT_GROUP "/records", &m, &v));
   pc_status r = PC_OK;
-  if (nrec < 1 || nrec > rec->cap || m != (size_t)nrec * DEM_NCOLS || next_snap < 0 ||
-      next_snap > p->snapshot_stresses.n)
+  if (nrec < 1 || nrec > rec->cap || m != (size_t)nrec * DEM_NCOLS || L->next_snap < 0 ||
+      L->next_snap > p->snapshot_stresses.n)
     r = pc_raise(ctx, PC_ERR_FORMAT, "%s: the loading state is not consistent (%ld records)", path, nrec);
   else
     memcpy(rec->rows, v, m * sizeof(double)), rec->nrec = nrec;
@@ -531,7 +542,7 @@ static pc_status load(dem_scene *s, records *rec, load_state *L, int resumed, pc
   qsort(snaps, (size_t)nsnap, sizeof(double), cmp_double);
   int brk = p->breakage.enabled;
   long check_every = p->breakage.check_every > 0 ? p->breakage.check_every : 1;
-  int ck_on = ci->o && st && ci->o->checkpoint_path; /* a checkpoint file is named: at least one on interrupt */
+  int ck_on = ckpt_on(ci->o, st);
   long ck_every = ck_on ? ci->o->checkpoint_every : 0;
   if (!resumed) {
     L->k = 0;
@@ -653,7 +664,7 @@ static pc_status run_core(pc_ctx *ctx, const dem_params *p, pc_store *st, const 
       goto out;
     }
     prep_ckpt pc = {s, &rec, &L, st, group, &ci, sum};
-    int ck_on = o && st && o->checkpoint_path;
+    int ck_on = ckpt_on(o, st);
     r = dem_pack_prepare_ex(s, &pk, &ps, ck_on ? o->checkpoint_every : 0, ck_on ? prep_hook : NULL, &pc);
     if (r == PC_ERR_UNSTABLE) r = blowup_raise(s, "pack preparation", 0.0, NULL);
     sum->steps_prep = s->cnt.steps;
