@@ -8,7 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -92,12 +91,6 @@ static char *resolved_text(pc_cfg *cfg)
   return buf;
 }
 
-static int exists(const char *path)
-{
-  struct stat sb;
-  return stat(path, &sb) == 0;
-}
-
 /* The run's config as the checkpoint keeps it: /input/config (the file's
  * text), /input/set (one --set per line) and the file's name in its
  * "path" attribute; loaded as the first run loaded it. */
@@ -166,7 +159,7 @@ static int run_dem(pc_cli_env *env, void *vopts)
   dem_opts *o = vopts;
   char out[4096], ckpath[4200];
   if (o->checkpoint_every < 0) {
-    fprintf(stderr, "propcond dem: --checkpoint-every %ld: allowed range is N >= 1 loading steps\n",
+    fprintf(stderr, "propcond dem: --checkpoint-every %ld: allowed range is N >= 1 steps\n",
             o->checkpoint_every);
     return PC_EXIT_USAGE;
   }
@@ -198,8 +191,8 @@ static int run_dem(pc_cli_env *env, void *vopts)
   pc_cfg *cfg = NULL;
   const char *cfg_name = o->common.pos[0];
   if (o->resume) {
-    if (!exists(ckpath)) {
-      if (exists(out))
+    if (!pc_cli_file_exists(ckpath)) {
+      if (pc_cli_file_exists(out))
         fprintf(stderr, "propcond dem: --resume %s: the run is complete (%s exists) and has no checkpoint %s\n",
                 o->resume, out, ckpath);
       else
@@ -228,7 +221,7 @@ static int run_dem(pc_cli_env *env, void *vopts)
       pc_cfg_destroy(&cfg);
       return rc;
     }
-    if (exists(ckpath))
+    if (pc_cli_file_exists(ckpath))
       fprintf(stderr, "propcond dem: note: %s from an earlier run will be replaced or removed (continue that run "
                       "with `propcond dem --resume %s` instead)\n", ckpath, out);
   }
@@ -310,7 +303,7 @@ static int run_dem(pc_cli_env *env, void *vopts)
     pc_store_close(&st); /* keeps RUN.h5.partial with what was recorded */
     *env->ctx = saved;
     fprintf(stderr, "propcond dem: the records so far are in %s.partial\n", out);
-    if (sum.checkpoints > 0 || (o->resume && exists(ckpath)))
+    if (sum.checkpoints > 0 || (o->resume && pc_cli_file_exists(ckpath)))
       fprintf(stderr, "propcond dem: continue from the last checkpoint with: propcond dem --resume %s\n", out);
     pc_cfg_destroy(&cfg);
     return pc_cli_fail(env, "dem run");
@@ -320,7 +313,7 @@ static int run_dem(pc_cli_env *env, void *vopts)
     return pc_cli_fail(env, "committing the store");
   }
   /* the run is complete: its checkpoint (or an earlier run's, now superseded) has served */
-  if (exists(ckpath) && unlink(ckpath) != 0)
+  if (pc_cli_file_exists(ckpath) && unlink(ckpath) != 0)
     fprintf(stderr, "propcond dem: note: could not remove %s\n", ckpath);
   /* XDMF sidecar next to the store: RUN.xmf for RUN.h5 */
   char xmf[4096];

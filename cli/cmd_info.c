@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -310,13 +309,12 @@ static int do_info(pc_cli_env *env, void *vopts)
     fprintf(stderr, "propcond: error: %s\n", env->ctx->msg);
     /* The usual reason for a missing store: the run was interrupted. */
     char part[1024];
-    struct stat sb;
     snprintf(part, sizeof part, "%s.partial", file);
-    if (s == PC_ERR_IO && stat(part, &sb) == 0)
+    if (s == PC_ERR_IO && pc_cli_file_exists(part))
       fprintf(stderr, "propcond: %s exists: the run did not finish (propcond info %s shows what it holds)\n",
               part, part);
     snprintf(part, sizeof part, "%s.ckpt", file);
-    if (s == PC_ERR_IO && stat(part, &sb) == 0)
+    if (s == PC_ERR_IO && pc_cli_file_exists(part))
       fprintf(stderr, "propcond: %s exists: continue the run with propcond dem --resume %s\n", part, file);
     return PC_EXIT_USAGE;
   }

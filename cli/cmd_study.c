@@ -52,12 +52,6 @@ static void sibling_path(char *out, size_t n, const char *base, const char *rel)
   else snprintf(out, n, "%.*s/%s", (int)(slash - base), base, rel);
 }
 
-static int file_exists(const char *path)
-{
-  struct stat sb;
-  return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
-}
-
 /* Resolve a study config and check that the configs it names are valid of
  * their kinds (diagnostics go into cfg). */
 static pc_status study_resolve(pc_cfg *cfg, study_params *p)
@@ -131,7 +125,7 @@ static int probe_surrogate_current(pc_cli_env *env, void *arg)
  * the message names the file and the stage simply refits over it. */
 static int surrogate_current(pc_cli_env *env, const char *grid_path, const char *sur_path, long holdout_every)
 {
-  if (!file_exists(sur_path) || holdout_every > 1) return 0;
+  if (!pc_cli_file_exists(sur_path) || holdout_every > 1) return 0;
   cache_probe c = {grid_path, sur_path};
   return pc_cli_run_isolated(env, sur_path, probe_surrogate_current, &c, 120, 0) == 0;
 }
@@ -152,7 +146,7 @@ static int run_study(pc_cli_env *env, void *vopts)
   char cfgpath[1024];
   if (o->common.npos > 0) {
     snprintf(cfgpath, sizeof cfgpath, "%s", o->common.pos[0]);
-  } else if (file_exists(STUDY_DEFAULT_CONFIG)) {
+  } else if (pc_cli_file_exists(STUDY_DEFAULT_CONFIG)) {
     snprintf(cfgpath, sizeof cfgpath, "%s", STUDY_DEFAULT_CONFIG);
   } else {
     snprintf(cfgpath, sizeof cfgpath, "%s/%s", PC_SOURCE_DIR, STUDY_DEFAULT_CONFIG);

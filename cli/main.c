@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <signal.h>
 #include <stdio.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -189,6 +190,12 @@ int pc_cli_load_config(pc_cli_env *env, const char *path, const pc_cli_multi *se
     return PC_EXIT_USAGE;
   }
   return PC_EXIT_OK;
+}
+
+int pc_cli_file_exists(const char *path)
+{
+  struct stat sb;
+  return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
 }
 
 int pc_cli_fail(pc_cli_env *env, const char *what)
