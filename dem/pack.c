@@ -179,7 +179,7 @@ static pc_status attempt(dem_scene *s, prep_ctl *c, dem_pack_info *info, int *sa
       PC_TRY(dem_step(s));
       ps->steps++;
       if ((++ps->k & 1023) == 0 && pc_ctx_interrupted(s->ctx)) return prep_interrupted(s, c, "radius growth");
-      if (ps->f < 1.0) PC_TRY(prep_checkpoint(c, 0));
+      PC_TRY(prep_checkpoint(c, 0));
     }
     if (ps->k > patient) {
       s->pack_forced_growth++;

@@ -140,6 +140,19 @@ pc_status dem_particles_add(dem_scene *s, const double pos[3], const double vel[
   return PC_OK;
 }
 
+/* The remapped pair list, built in the spare buffers, becomes the list (and
+ * the old one the spare): dem_particles_sort and dem_particles_remove. */
+static void swap_pair_buffers(dem_scene *s)
+{
+  long *tl;
+  double *td;
+  tl = s->nbr_start, s->nbr_start = s->nbr_start2, s->nbr_start2 = tl;
+  tl = s->nbr_j, s->nbr_j = s->nbr_j2, s->nbr_j2 = tl;
+  for (int c = 0; c < 3; c++) td = s->ft[c], s->ft[c] = s->ft2[c], s->ft2[c] = td;
+  td = s->dn, s->dn = s->dn2, s->dn2 = td;
+  td = s->fn, s->fn = s->fn2, s->fn2 = td;
+}
+
 /* Sort the pairs of one row by partner (rows are short: insertion sort). */
 static void sort_row(long *j, double *f0, double *f1, double *f2, double *dn, double *fn, long a, long b)
 {
@@ -223,13 +236,7 @@ void dem_particles_sort(dem_scene *s)
       s->fn2[q] = s->fn[k];
     }
   for (long a = 0; a < n; a++) sort_row(s->nbr_j2, s->ft2[0], s->ft2[1], s->ft2[2], s->dn2, s->fn2, cnt[a], cnt[a + 1]);
-  long *tl;
-  double *td;
-  tl = s->nbr_start, s->nbr_start = s->nbr_start2, s->nbr_start2 = tl;
-  tl = s->nbr_j, s->nbr_j = s->nbr_j2, s->nbr_j2 = tl;
-  for (int c = 0; c < 3; c++) td = s->ft[c], s->ft[c] = s->ft2[c], s->ft2[c] = td;
-  td = s->dn, s->dn = s->dn2, s->dn2 = td;
-  td = s->fn, s->fn = s->fn2, s->fn2 = td;
+  swap_pair_buffers(s);
 
   /* every per-particle array */
   double **dv[] = {&s->x, &s->y, &s->z, &s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz, &s->fx, &s->fy,
@@ -294,14 +301,7 @@ void dem_particles_remove(dem_scene *s, long i)
       s->fn2[q] = s->fn[k];
     }
   for (long a = 0; a < n_new; a++) sort_row(s->nbr_j2, s->ft2[0], s->ft2[1], s->ft2[2], s->dn2, s->fn2, cnt[a], cnt[a + 1]);
-  /* swap buffers */
-  long *tl;
-  double *td;
-  tl = s->nbr_start, s->nbr_start = s->nbr_start2, s->nbr_start2 = tl;
-  tl = s->nbr_j, s->nbr_j = s->nbr_j2, s->nbr_j2 = tl;
-  for (int c = 0; c < 3; c++) td = s->ft[c], s->ft[c] = s->ft2[c], s->ft2[c] = td;
-  td = s->dn, s->dn = s->dn2, s->dn2 = td;
-  td = s->fn, s->fn = s->fn2, s->fn2 = td;
+  swap_pair_buffers(s);
   s->npairs = s->nbr_start[n_new];
   s->nbr_version++;
 
