@@ -33,6 +33,7 @@ static const cpl_mech mechs[CPL_NMECH] = {
      {"MPa", NULL},
      {1, 0},
      {10, 0},
+     {1, 0},
      "near-fracture pore pressure relaxes to the fluid pressure; dShmin = A dp"},
     {"thermal",
      CPL_MECH_THERMAL,
@@ -41,6 +42,7 @@ static const cpl_mech mechs[CPL_NMECH] = {
      {"K", NULL},
      {0, 0},
      {10, 0},
+     {0, 0},
      "fracture faces cool toward the fluid; dShmin = E a_T dT/(1-nu) f"},
     {"creep",
      CPL_MECH_CREEP,
@@ -54,14 +56,16 @@ static const cpl_mech mechs[CPL_NMECH] = {
       * of the default study's 8320 sampled runs fail (flag -15, "unable to
       * satisfy inequality constraints"); without it 8 fail (docs/coupling.md).
       * The nominal runs of the analytic ranking are the same step for step. */
-     {1, 0},
+     {0, 0},
      {1e-2, 1e-3},
+     {1, 0},
      "pack strain relaxes to the response's equilibrium, plus log-time creep"},
     {"corrosion",
      CPL_MECH_CORROSION,
      1,
      {"q_strength", NULL},
      {"-", NULL},
+     {1, 0},
      {1, 0},
      {1, 0},
      "stress corrosion of the grains (Charles' law, Arrhenius) lowers sigma0"},
@@ -72,6 +76,7 @@ static const cpl_mech mechs[CPL_NMECH] = {
      {"um", NULL},
      {1, 0},
      {1, 0},
+     {1, 0},
      "grains embed into both faces (Hertz, growing with time)"},
     {"dissolution",
      CPL_MECH_DISSOLVE,
@@ -80,6 +85,7 @@ static const cpl_mech mechs[CPL_NMECH] = {
      {"-", NULL},
      {1, 0},
      {1e-3, 0},
+     {1, 0},
      "pressure solution at grain contacts (Arrhenius, ~ s'/d^3)"},
     {"fines",
      CPL_MECH_FINES,
@@ -88,6 +94,7 @@ static const cpl_mech mechs[CPL_NMECH] = {
      {"-", NULL},
      {1, 0},
      {1e-2, 0},
+     {1, 0},
      "crushed fines mobilised by the flow above a critical velocity plug the pack: K/(1 + beta sigma)"},
 };
 
@@ -341,6 +348,26 @@ int cpl_model_eval(const cpl_model *m, int phase, double t, const double *y, cpl
     if (m->t_resp > 0) es = fmax(0.0, es - lab_dissolution(m, dissolution_rate(m, ev->stress, ev->T)));
     strain += es;
     extra += es;
+  }
+  /* The pack cannot compact past a floor: the extra compaction beyond the
+   * response's equilibrium (creep, pressure solution) saturates in the width
+   * as the Kozeny-Carman correction of K below does, at a cemented-pack void
+   * ratio e = 0.1. The mechanisms' states keep their closed forms (log-time
+   * creep grows without bound); the pack's void ratio is
+   *   e = e_fl + (e_w - e_fl) exp(-(1 + e0) extra / (e_w - e_fl))
+   * for extra > 0 (e_w the void ratio at the response's strain; slope 1 in
+   * the strain at extra = 0, so exact to first order) and e_w - (1 + e0)
+   * extra below (a pack not yet at its equilibrium: no floor to reach).
+   * Until 2026-12-17 the width took the raw sum and 7 of 8,320 sampled runs
+   * of the default study compacted a pack past its solids (negative
+   * porosity; docs/coupling.md). */
+  if (extra > 0) {
+    double e0 = m->pp.e0, e_w = (1 + e0) * (1 - ev->eq.strain) - 1;
+    if (e_w > 0) {
+      const double efl = fmin(0.1, 0.5 * e_w);
+      double e = efl + (e_w - efl) * exp(-(1 + e0) * extra / (e_w - efl));
+      strain = 1 - (1 + e) / (1 + e0);
+    }
   }
   ev->strain = strain;
   ev->embed = 0;
@@ -677,7 +704,7 @@ static pc_status check_accepted(cpl_model *m, int ph, double t, const double *y,
     if (k < 0) continue;
     for (int j = 0; j < mechs[i].nstate; j++) {
       double tol = 10 * m->p.rtol * mechs[i].typical[j];
-      if (mechs[i].constraint[j] > 0 && !(y[k + j] >= -tol))
+      if (mechs[i].nonneg[j] && !(y[k + j] >= -tol))
         return pc_raise(
             ctx, PC_ERR_NUMERIC,
             "candidate '%s': state check failed at t = %.6g s (%.4g d), phase %d '%s': %s = %.6g %s "

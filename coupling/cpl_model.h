@@ -126,8 +126,9 @@ typedef struct {
   int nstate;
   const char *state[2]; /* state names */
   const char *state_unit[2];
-  double constraint[2]; /* CVODE constraint codes */
+  double constraint[2]; /* CVODE constraint codes (1: CVODE keeps the state >= 0) */
   double typical[2];    /* typical magnitude (absolute-tolerance scale), state units */
+  int nonneg[2]; /* >= 0 by its physics: checked on every accepted state (to 10 atol), enforced or not */
   const char *help;
 } cpl_mech;
 const cpl_mech *cpl_mech_find(const char *name);
@@ -248,7 +249,8 @@ typedef struct {
   double sigma0_eff;   /* degraded strength, Pa */
   double s_ratio;      /* sigma0_eff / sigma0, - */
   cpl_pack_state eq;   /* the response at (stress, sigma0_eff) */
-  double strain;       /* total compaction strain e_p + e_c + e_s, - */
+  double strain;       /* the pack's compaction strain: e_p + e_c + e_s, its part beyond the response's
+                        * equilibrium saturating at a void ratio of 0.1 (cpl_model_eval), - */
   double embed;        /* embedment per face, m */
   double width;        /* m */
   double perm;         /* m^2 */

@@ -8,7 +8,7 @@
  * creep continued from 50 h) and the unsourced mechanisms off by default. */
 /* pc-test-cases: all_off_exact state_layout creep_log_law poroelastic_path thermal_stress corrosion_lifetime
  * root_crossing analytic_vs_carbo bad_inputs threshold_phase_jump state_checks embedment_no_recovery
- * lab_time_once lab_creep_closed_form unsourced_off */
+ * lab_time_once lab_creep_closed_form unsourced_off creep_saturates */
 #include <math.h>
 #include <string.h>
 
@@ -127,6 +127,19 @@ static int state_layout(void)
   return PC_TEST_RESULT;
 }
 
+/* The pack's strain for a raw strain x (response + mechanisms), by hand
+ * from docs/coupling.md: the part beyond the response's equilibrium s_eq
+ * saturates at a void ratio e_fl = min(0.1, e_w/2),
+ *   e = e_fl + (e_w - e_fl) exp(-(1 + e0)(x - s_eq)/(e_w - e_fl)),
+ * e_w = (1 + e0)(1 - s_eq) - 1; below s_eq the strain is x. */
+static double pack_strain(double x, double s_eq, double e0)
+{
+  if (x <= s_eq) return x;
+  double e_w = (1 + e0) * (1 - s_eq) - 1, efl = fmin(0.1, 0.5 * e_w);
+  double e = efl + (e_w - efl) * exp(-(1 + e0) * (x - s_eq) / (e_w - efl));
+  return 1 - (1 + e) / (1 + e0);
+}
+
 /* Creep only: a first phase with the fracture held open (s' = 0), then a
  * constant stress from t1. Closed form for t > t1:
  *   e_p = e_eq (1 - exp(-(t - t1)/tau_r)),  e_c = c e_eq ln(1 + (t - t1)/tau_c). */
@@ -150,7 +163,7 @@ static int creep_log_law(void)
   CHECK(run(&ctx, &p, &test_pp, &a, &res) == 0, "run");
   cpl_pack_state eq;
   cpl_response_analytic(&a, &test_pp, p.shmin0 - 17.3 * MPA, test_pp.sigma0, &eq);
-  int checked = 0;
+  int checked = 0, saturated = 0;
   for (size_t i = 0; i < res.ntraj; i++) {
     double t = COL(res, i, C_T);
     if (t <= 3600) {
@@ -160,11 +173,14 @@ static int creep_log_law(void)
     double dt = t - 3600;
     double ep = eq.strain * (1 - exp(-dt / p.creep_tau_r));
     double ec = p.creep_c * eq.strain * log1p(dt / p.creep_tau_c);
-    CHECK(fabs(COL(res, i, C_STRAIN) - (ep + ec)) <= 1e-6 * (ep + ec) + 1e-9,
-          "t = %g: strain %.10g, closed form %.10g", t, COL(res, i, C_STRAIN), ep + ec);
+    double s = pack_strain(ep + ec, eq.strain, test_pp.e0);
+    CHECK(fabs(COL(res, i, C_STRAIN) - s) <= 1e-6 * s + 1e-9, "t = %g: strain %.10g, closed form %.10g", t,
+          COL(res, i, C_STRAIN), s);
+    if (ep + ec > eq.strain * 1.2) saturated++;
     checked++;
   }
   CHECK(checked > 40, "%d points", checked);
+  CHECK(saturated > 10, "%d points well beyond the equilibrium (where the floor acts)", saturated);
   cpl_result_free(&ctx, &res);
   return PC_TEST_RESULT;
 }
@@ -436,13 +452,12 @@ static int state_checks(void)
   pc_ctx_init(&ctx);
   struct {
     const char *what, *names, *cause;
-  } cases[2] = {{"embedment factor 1e4", "width", "embedment"}, {"creep c = 1", "width", "creep"}};
-  for (int c = 0; c < 2; c++) {
+  } cases[1] = {{"embedment factor 1e4", "width", "embedment"}};
+  for (int c = 0; c < 1; c++) {
     cpl_model_params p;
     cpl_model_defaults(&p);
     p.ntraj = 0;
     if (c == 0) p.emb_factor = 1e4;
-    if (c == 1) p.creep_c = 1;
     cpl_analytic_params a;
     cpl_analytic_defaults(&a);
     cpl_response r = {cpl_response_analytic, &a, "analytic", 0};
@@ -462,6 +477,46 @@ static int state_checks(void)
     cpl_result_free(&ctx, &res);
     cpl_model_destroy(&m);
   }
+  return PC_TEST_RESULT;
+}
+
+/* Creep cannot compact a pack past its solids: with c = 1 (33 times the
+ * default) the log-time creep state grows far beyond the pack's void space,
+ * and the pack's void ratio tends to the floor e_fl = min(0.1, e_w/2) (no
+ * lower, never negative). Until 2026-12-17 such a run stopped with "strain
+ * >= 1" or, at a pessimistic bound, gave a negative porosity in the
+ * non-Darcy flow (docs/coupling.md). */
+static int creep_saturates(void)
+{
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  cpl_model_params p;
+  cpl_model_defaults(&p);
+  for (int i = 0; i < CPL_NMECH; i++)
+    p.on[i] = 0;
+  p.on[CPL_MECH_CREEP] = 1;
+  p.creep_c = 1;
+  p.ntraj = 60;
+  cpl_analytic_params a;
+  cpl_result res;
+  CHECK(run(&ctx, &p, &bx2040, &a, &res) == 0, "%s", ctx.msg);
+  double w0 = cpl_initial_width(&p, &bx2040), e0 = bx2040.e0, emin = 1e9, raw = 0;
+  for (size_t i = 0; i < res.ntraj; i++) {
+    double e = (1 + e0) * COL(res, i, C_WIDTH) / w0 - 1; /* no embedment: w = w0 (1 + e)/(1 + e0) */
+    emin = fmin(emin, e);
+  }
+  /* the floor at the end: the last stress's equilibrium void ratio */
+  cpl_pack_state eq;
+  double s_end = COL(res, res.ntraj - 1, C_STRESS);
+  CHECK(cpl_response_analytic(&a, &bx2040, s_end, bx2040.sigma0, &eq) == 0, "response");
+  double e_w = (1 + e0) * (1 - eq.strain) - 1, efl = fmin(0.1, 0.5 * e_w);
+  raw = p.creep_c * eq.strain * log1p(COL(res, res.ntraj - 1, C_T) / p.creep_tau_c);
+  fprintf(stderr, "  raw creep strain %.4g beyond e_w - e_fl = %.4g; pack e min %.4g, floor %.4g\n",
+          raw * (1 + e0), e_w - efl, emin, efl);
+  CHECK(raw * (1 + e0) > 3 * (e_w - efl), "the creep state goes well past the void space (%g)", raw);
+  CHECK(emin > 0 && emin >= efl * (1 - 1e-6), "void ratio %g stays above the floor %g", emin, efl);
+  CHECK(emin < efl + 0.1 * (e_w - efl), "and reaches it: %g against floor %g (e_w %g)", emin, efl, e_w);
+  cpl_result_free(&ctx, &res);
   return PC_TEST_RESULT;
 }
 
@@ -626,7 +681,7 @@ static int lab_creep_closed_form(void)
   for (int k = 1; k < 4; k++) {                        /* 30 d, 1 y, 5 y */
     double t = cpl_report_times[k];
     double strain = eq.strain + C * log((1 + t / p.creep_tau_c) / (1 + t_lab / p.creep_tau_c));
-    CHECK_REL(res.width[k], w0 * (1 - strain), 1e-6);
+    CHECK_REL(res.width[k], w0 * (1 - pack_strain(strain, eq.strain, bx2040.e0)), 1e-6);
   }
   cpl_result_free(&ctx, &res);
   return PC_TEST_RESULT;
@@ -680,7 +735,7 @@ int main(int argc, char **argv)
       {"bad_inputs", bad_inputs},         {"threshold_phase_jump", threshold_phase_jump},
       {"state_checks", state_checks},     {"embedment_no_recovery", embedment_no_recovery},
       {"lab_time_once", lab_time_once},   {"lab_creep_closed_form", lab_creep_closed_form},
-      {"unsourced_off", unsourced_off},
+      {"unsourced_off", unsourced_off},   {"creep_saturates", creep_saturates},
   };
   return pc_test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
