@@ -75,7 +75,8 @@ candidates:              # defaults per type and mesh: FORGE.md (cpl_rank.c list
 # range), or a standard-normal score of the pack response's stated error
 # (response.z_error) or of the DEM seed-to-seed scatter `fit` measured
 # (response.z_seed; no effect on the analytic response, which has no seeds).
-# The same samples serve every candidate (common random numbers). With these
+# The same samples serve every candidate (common random numbers), except the
+# two response scores, drawn for each candidate (below). With these
 # inputs rank.bounds is not run: the response's error is sampled instead.
 # --set uncertainty.samples=0 gives the nominal ranking with its bounds alone.
 uncertainty:
@@ -95,5 +96,11 @@ uncertainty:
     - {key: mechanisms.thermal.factor, dist: uniform, low: 0, high: 1}         # FORGE.md: geometry factor in [0, 1]
     - {key: mechanisms.creep.c, dist: uniform, low: 0.01, high: 0.03}          # docs/coupling.md: 0.01-0.03 (Mesri)
     - {key: mechanisms.creep.tau_c, dist: uniform, low: 10 min, high: 5 h}     # docs/coupling.md: 10 min-5 h tried (no source)
-    - {key: response.z_error, dist: normal, mean: 0, sd: 1}                    # the response's stated 1-sigma error of K
-    - {key: response.z_seed, dist: normal, mean: 0, sd: 1}                     # the DEM seed scatter (surrogate only)
+    # The response's error and the DEM seed scatter are drawn for each candidate
+    # (per_candidate): the seed scatter is independent from point to point, and
+    # how strongly one surrogate's errors at two products are correlated is not
+    # measured; independent is the reading that claims no separation it cannot
+    # show (docs/study.md: with one common score, as until 2026-12-17, the top
+    # pair reads separated, P = 0.92; drawn per candidate, P = 0.75).
+    - {key: response.z_error, dist: normal, mean: 0, sd: 1, per_candidate: true}  # the response's stated 1-sigma error of K
+    - {key: response.z_seed, dist: normal, mean: 0, sd: 1, per_candidate: true}   # the DEM seed scatter (surrogate only)

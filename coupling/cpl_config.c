@@ -636,17 +636,21 @@ static void resolve_uq_input(pc_cfg *cfg, const pc_node *item, const char *label
   typedef struct {
     char key[PC_STR_MAX], dist[PC_STR_MAX];
     double low, high, mean, sd, median, sdlog, mode;
+    int per_candidate;
   } in_cfg;
   pc_key_type vt = unit ? PC_KEY_QUANTITY : PC_KEY_REAL;
   double lo = in.lo, hi = in.hi;
   const double big = 1e300;
   if (!isfinite(lo)) lo = -big;
   if (!isfinite(hi)) hi = big;
-  pc_key keys[5] = {
+  pc_key keys[6] = {
       {"key", PC_KEY_STRING, NULL, 0, 0, NULL, offsetof(in_cfg, key), NULL, "config key path"},
       {"dist", PC_KEY_STRING, NULL, 0, 0, NULL, offsetof(in_cfg, dist), NULL, "distribution"},
+      {"per_candidate", PC_KEY_BOOL, NULL, 0, 1, "false", offsetof(in_cfg, per_candidate), NULL,
+       "true: an independent draw for each candidate (candidates.<field>, response.z_error, "
+       "response.z_seed); false: one draw shared by every candidate (common random numbers)"},
   };
-  int nk = 2;
+  int nk = 3;
   switch (in.dist) {
   case CPL_DIST_UNIFORM:
     keys[nk++] = (pc_key){"low", vt, unit, lo, hi, NULL, offsetof(in_cfg, low), NULL, "lower end"};
@@ -688,6 +692,15 @@ static void resolve_uq_input(pc_cfg *cfg, const pc_node *item, const char *label
   in_cfg c;
   memset(&c, 0, sizeof c);
   if (pc_cfg_resolve_node(cfg, &sch, item, label, &c) != PC_OK) return;
+  if (c.per_candidate && in.target == CPL_UQ_KEY) {
+    snprintf(key, sizeof key, "%s.per_candidate", label);
+    pc_cfg_error(cfg, pc_cfg_get(cfg, item, "per_candidate"), key,
+                 "'%s' is one config value for every candidate: it cannot be drawn per candidate (allowed "
+                 "for candidates.<field>, response.z_error, response.z_seed)",
+                 path);
+    return;
+  }
+  in.per_candidate = c.per_candidate;
   switch (in.dist) {
   case CPL_DIST_UNIFORM:
   case CPL_DIST_TRIANGULAR:
@@ -764,6 +777,14 @@ static void resolve_uncertainty(pc_cfg *cfg, cpl_study *s)
     s->uq.n = 0;
     return;
   }
+  /* gsl_qrng_sobol has at most 40 dimensions: A and B side by side */
+  int cols = cpl_uq_columns(&s->uq, s->ncand, NULL);
+  if (s->uq.method == CPL_UQ_SOBOL && 2 * cols > 40)
+    pc_cfg_error(
+        cfg, pc_cfg_get(cfg, NULL, "uncertainty.method"), "uncertainty.method",
+        "sobol: %d design columns (inputs drawn per candidate count once per candidate), 2 x %d > 40, "
+        "the largest dimension of gsl_qrng_sobol (allowed: lhs, or fewer columns)",
+        cols, cols);
   /* the cost, so that a config cannot ask for days of CVODE runs by accident */
   double runs =
       (double)s->uq.samples * (2 + (s->uq.sensitivity ? s->uq.n : 0)) * (s->ncand > 0 ? s->ncand : 1);
@@ -776,16 +797,18 @@ static void resolve_uncertainty(pc_cfg *cfg, cpl_study *s)
   }
 }
 
-pc_status cpl_study_sample(pc_cfg *cfg, const cpl_uq_spec *uq, const double *x, cpl_study *out)
+pc_status cpl_study_sample(pc_cfg *cfg, const cpl_uq_spec *uq, const double *x, int ncx, cpl_study *out)
 {
   pc_ctx *ctx = pc_cfg_ctx(cfg);
+  int off[CPL_UQ_MAX_INPUTS];
+  cpl_uq_columns(uq, ncx, off);
   pc_cfg *c = NULL;
   PC_TRY(pc_cfg_clone(cfg, &c));
   pc_status st = PC_OK;
   for (int i = 0; i < uq->n && st == PC_OK; i++) {
     if (uq->in[i].target != CPL_UQ_KEY) continue;
     char v[96];
-    snprintf(v, sizeof v, "%.17g%s%s", x[i], uq->in[i].unit[0] ? " " : "", uq->in[i].unit);
+    snprintf(v, sizeof v, "%.17g%s%s", x[off[i]], uq->in[i].unit[0] ? " " : "", uq->in[i].unit);
     st = pc_cfg_set_value(c, uq->in[i].key, v);
   }
   if (st == PC_OK && cpl_study_resolve(c, out) != PC_OK)
@@ -793,15 +816,26 @@ pc_status cpl_study_sample(pc_cfg *cfg, const cpl_uq_spec *uq, const double *x, 
                   pc_cfg_ndiag(c) ? pc_cfg_diag(c, 0) : ctx->msg);
   pc_cfg_destroy(&c);
   if (st != PC_OK) return st;
+  if (out->ncand != ncx)
+    return pc_raise(ctx, PC_ERR_CONFIG, "a sampled config has %d candidates, the design %d", out->ncand, ncx);
+  for (int j = 0; j < out->ncand; j++) {
+    out->cand_z[j] = out->model.response_z;
+    out->cand_seed_z[j] = out->seed_z;
+  }
   for (int i = 0; i < uq->n; i++) {
     const cpl_uq_input *in = &uq->in[i];
-    if (in->target == CPL_UQ_CANDIDATE)
-      for (int j = 0; j < out->ncand; j++)
-        *(double *)((char *)&out->cand[j] + in->offset) *= x[i];
-    else if (in->target == CPL_UQ_Z_ERROR)
-      out->model.response_z = x[i];
-    else if (in->target == CPL_UQ_Z_SEED)
-      out->seed_z = x[i];
+    const double *xi = x + off[i]; /* xi[j] for candidate j when drawn per candidate, else xi[0] */
+    for (int j = 0; j < out->ncand; j++) {
+      double v = xi[in->per_candidate ? j : 0];
+      if (in->target == CPL_UQ_CANDIDATE)
+        *(double *)((char *)&out->cand[j] + in->offset) *= v;
+      else if (in->target == CPL_UQ_Z_ERROR)
+        out->cand_z[j] = v;
+      else if (in->target == CPL_UQ_Z_SEED)
+        out->cand_seed_z[j] = v;
+    }
+    if (!in->per_candidate && in->target == CPL_UQ_Z_ERROR) out->model.response_z = xi[0];
+    if (!in->per_candidate && in->target == CPL_UQ_Z_SEED) out->seed_z = xi[0];
   }
   return PC_OK;
 }

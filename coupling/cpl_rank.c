@@ -1333,14 +1333,16 @@ static int response_seeded(void *ud, const cpl_proppant *pp, double stress, doub
     b++;
   const sur_err_cell *sc = sur_model_seed_scatter(w->m);
   double rel = sc && sc[b].n > 0 && isfinite(sc[b].rmse[SUR_Q_K]) ? sc[b].rmse[SUR_Q_K] / a.k_ratio : 0;
-  out->permeability *= fmax(1e-3, 1 + w->z * rel);
+  /* multiplicative, as the response's own error (cpl_model.c): K exp(z ln(1 + rel)); until
+   * 2026-12-17 K (1 + z rel) held at 1e-3 K, a floor that was no physics */
+  out->permeability *= exp(w->z * log1p(rel));
   return 0;
 }
 
 void cpl_uq_result_free(pc_ctx *ctx, cpl_uq_result *r)
 {
   size_t nr = (size_t)r->nrows, nc = (size_t)r->ncand, d = (size_t)r->d;
-  pc_free(ctx, r->x, nr * d * sizeof *r->x);
+  pc_free(ctx, r->x, nr * (size_t)r->dx * sizeof *r->x);
   pc_free(ctx, r->f, nr * nc * sizeof *r->f);
   pc_free(ctx, r->fd, nr * nc * sizeof *r->fd);
   pc_free(ctx, r->row_failed, nr * sizeof *r->row_failed);
@@ -1476,18 +1478,21 @@ pc_status cpl_uq_rank_run(pc_ctx *ctx, pc_cfg *cfg, const cpl_study *s, const cp
   const cpl_uq_spec *uq = &s->uq;
   int d = uq->n, nc = s->ncand;
   long n = uq->samples;
+  int off[CPL_UQ_MAX_INPUTS];
+  int dx = cpl_uq_columns(uq, nc, off);
   r->d = d;
+  r->dx = dx;
   r->ncand = nc;
   r->n = n;
   r->nrows = n * (2 + (uq->sensitivity ? d : 0));
   size_t nr = (size_t)r->nrows;
   double t0 = pc_now();
-  double *u = pc_malloc(ctx, (size_t)n * 2 * d * sizeof *u);
+  double *u = pc_malloc(ctx, (size_t)n * 2 * dx * sizeof *u);
   long ntmp = r->nrows > 2 * n ? r->nrows : 2 * n;
   double *tmp = pc_malloc(ctx, (size_t)ntmp * sizeof *tmp),
          *tmp2 = pc_malloc(ctx, (size_t)ntmp * sizeof *tmp2);
   cpl_study *q = pc_malloc(ctx, sizeof *q);
-  r->x = pc_malloc(ctx, nr * d * sizeof *r->x);
+  r->x = pc_malloc(ctx, nr * dx * sizeof *r->x);
   r->f = pc_malloc(ctx, nr * nc * sizeof *r->f);
   r->fd = pc_malloc(ctx, nr * nc * sizeof *r->fd);
   r->row_failed = pc_calloc(ctx, nr, sizeof *r->row_failed);
@@ -1505,13 +1510,16 @@ pc_status cpl_uq_rank_run(pc_ctx *ctx, pc_cfg *cfg, const cpl_study *s, const cp
     goto out;
   }
   /* A and B side by side: 2d columns of one design */
-  st = cpl_uq_design(ctx, uq->method, 2 * d, n, (unsigned long)uq->seed, u);
+  st = cpl_uq_design(ctx, uq->method, 2 * dx, n, (unsigned long)uq->seed, u);
   if (st != PC_OK) goto out;
   for (size_t row = 0; row < nr; row++) {
     long j = (long)(row % (size_t)n), blk = (long)(row / (size_t)n); /* 0 A, 1 B, 2 + i AB_i */
     for (int i = 0; i < d; i++) {
+      /* an input drawn per candidate is a group: its columns move together */
       int from_b = blk == 1 || (blk >= 2 && blk - 2 == i);
-      r->x[row * d + i] = cpl_uq_quantile(&uq->in[i], u[(size_t)j * 2 * d + (from_b ? d : 0) + i]);
+      int w = (i + 1 < d ? off[i + 1] : dx) - off[i];
+      for (int k = off[i]; k < off[i] + w; k++)
+        r->x[row * dx + k] = cpl_uq_quantile(&uq->in[i], u[(size_t)j * 2 * dx + (from_b ? dx : 0) + k]);
     }
   }
   for (size_t k = 0; k < nr * nc; k++)
@@ -1532,7 +1540,7 @@ pc_status cpl_uq_rank_run(pc_ctx *ctx, pc_cfg *cfg, const cpl_study *s, const cp
       break;
     }
     pc_progress_update(&prog, "uncertainty: sample %zu/%zu", row + 1, nr);
-    pc_status ss = cpl_study_sample(cfg, uq, r->x + row * d, q);
+    pc_status ss = cpl_study_sample(cfg, uq, r->x + row * dx, nc, q);
     if (ss == PC_ERR_NOMEM) {
       st = ss;
       break;
@@ -1549,21 +1557,21 @@ pc_status cpl_uq_rank_run(pc_ctx *ctx, pc_cfg *cfg, const cpl_study *s, const cp
       pc_ctx_clear(ctx);
       continue;
     }
-    cpl_response rr = *resp;
-    seed_resp sr = {sm, q->seed_z};
-    if (resp->fn == cpl_response_analytic)
-      rr.ud = &q->analytic; /* the sample's response.* keys */
-    else if (sm && q->seed_z != 0) {
-      rr.fn = response_seeded;
-      rr.ud = &sr;
-    }
     for (int c = 0; c < nc; c++) {
+      cpl_response rr = *resp;
+      seed_resp sr = {sm, q->cand_seed_z[c]};
+      if (resp->fn == cpl_response_analytic)
+        rr.ud = &q->analytic; /* the sample's response.* keys */
+      else if (sm && sr.z != 0) {
+        rr.fn = response_seeded;
+        rr.ud = &sr;
+      }
       cpl_result res;
       cpl_run_info info;
       double darcy = NAN;
       double conc = q->cand_conc[c] > 0 ? q->cand_conc[c] : q->model.concentration;
-      pc_status rs = run_one(ctx, &q->model, &q->cand[c], &rr, q->model.response_z, 0, q->model.rtol, &o,
-                             conc, &res, &info, NULL, &darcy);
+      pc_status rs = run_one(ctx, &q->model, &q->cand[c], &rr, q->cand_z[c], 0, q->model.rtol, &o, conc, &res,
+                             &info, NULL, &darcy);
       cpl_result_free(ctx, &res);
       r->nruns++;
       if (rs == PC_ERR_NOMEM || rs == PC_ERR_INTERRUPTED) {
@@ -1591,7 +1599,7 @@ pc_status cpl_uq_rank_run(pc_ctx *ctx, pc_cfg *cfg, const cpl_study *s, const cp
                    r->nfailed);
   if (st == PC_OK) uq_stats(ctx, s, e, r, tmp, tmp2);
 out:
-  pc_free(ctx, u, (size_t)n * 2 * d * sizeof *u);
+  pc_free(ctx, u, (size_t)n * 2 * dx * sizeof *u);
   pc_free(ctx, tmp, (size_t)ntmp * sizeof *tmp);
   pc_free(ctx, tmp2, (size_t)ntmp * sizeof *tmp2);
   pc_free(ctx, q, sizeof *q);
@@ -1613,7 +1621,10 @@ static void uq_dist_text(char *buf, size_t n, const cpl_uq_input *in)
   int is_T = strcmp(u, "K") == 0;
   double off = 0;
   if (is_T && in->dist != CPL_DIST_NORMAL) off = 273.15, snprintf(du, sizeof du, "degC");
-  const char *tag = in->target == CPL_UQ_CANDIDATE ? " x each candidate's" : "";
+  const char *tag =
+      in->target == CPL_UQ_CANDIDATE
+          ? (in->per_candidate ? " x each candidate's, drawn for each candidate" : " x each candidate's")
+          : (in->per_candidate ? ", drawn for each candidate" : "");
   switch (in->dist) {
   case CPL_DIST_UNIFORM:
     snprintf(buf, n, "uniform %.4g-%.4g %s%s", in->a / sc - off, in->b / sc - off, du, tag);
@@ -1842,15 +1853,24 @@ pc_status cpl_uq_write(pc_store *st, const char *group, const cpl_uq_result *r, 
   pc_status sst = PC_OK;
   /* the samples and every run's metric, so that any statistic can be redone */
   {
-    const char **cols = pc_calloc(ctx, (size_t)(d > nc ? d : nc), sizeof *cols);
-    const char **un = pc_calloc(ctx, (size_t)(d > nc ? d : nc), sizeof *un);
-    if (!cols || !un) sst = PC_ERR_NOMEM;
-    for (int i = 0; sst == PC_OK && i < d; i++) {
-      cols[i] = uq->in[i].key;
-      un[i] = uq->in[i].unit[0] ? uq->in[i].unit : "-";
-    }
+    int dx = r->dx, wc = dx > nc ? dx : nc;
+    const char **cols = pc_calloc(ctx, (size_t)wc, sizeof *cols);
+    const char **un = pc_calloc(ctx, (size_t)wc, sizeof *un);
+    char(*names)[200] = pc_calloc(ctx, (size_t)dx, sizeof *names);
+    if (!cols || !un || !names) sst = PC_ERR_NOMEM;
+    /* one column per design column: "key", or "key[candidate]" for an input
+     * drawn per candidate */
+    for (int i = 0, k = 0; sst == PC_OK && i < d; i++)
+      for (int j = 0; j < (uq->in[i].per_candidate ? nc : 1); j++, k++) {
+        if (uq->in[i].per_candidate)
+          snprintf(names[k], sizeof names[k], "%.127s[%.63s]", uq->in[i].key, e[j].pp.name);
+        else
+          snprintf(names[k], sizeof names[k], "%.127s", uq->in[i].key);
+        cols[k] = names[k];
+        un[k] = uq->in[i].unit[0] ? uq->in[i].unit : "-";
+      }
     snprintf(path, sizeof path, "%s/design", group);
-    if (sst == PC_OK) sst = pc_store_write_table(st, path, d, cols, un, (size_t)r->nrows, r->x);
+    if (sst == PC_OK) sst = pc_store_write_table(st, path, dx, cols, un, (size_t)r->nrows, r->x);
     for (int c = 0; sst == PC_OK && c < nc; c++) {
       cols[c] = e[c].pp.name;
       un[c] = s->rank.metric == CPL_METRIC_THRESHOLD ? "s" : "m^3";
@@ -1867,8 +1887,9 @@ pc_status cpl_uq_write(pc_store *st, const char *group, const cpl_uq_result *r, 
     if (sst == PC_OK && !r->interrupted)
       sst = pc_store_attr_str(st, path, "meaning",
                               "row a, column b: P(metric of a > metric of b) over the complete samples");
-    pc_free(ctx, cols, (size_t)(d > nc ? d : nc) * sizeof *cols);
-    pc_free(ctx, un, (size_t)(d > nc ? d : nc) * sizeof *un);
+    pc_free(ctx, cols, (size_t)wc * sizeof *cols);
+    pc_free(ctx, un, (size_t)wc * sizeof *un);
+    pc_free(ctx, names, (size_t)dx * sizeof *names);
     PC_TRY(sst);
   }
   if (r->interrupted) return PC_OK;

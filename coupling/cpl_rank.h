@@ -172,6 +172,9 @@ typedef struct {
   char method[PC_STR_MAX];         /* model.method points here */
   cpl_uq_spec uq;                  /* the `uncertainty:` section (uq.n = 0: none) */
   double seed_z; /* standard-normal score of the DEM seed scatter (response.z_seed of a sample; 0 nominal) */
+  /* a sample's scores per candidate (cpl_study_sample): response.z_error and
+   * response.z_seed, the same for every candidate unless drawn per_candidate */
+  double cand_z[CPL_MAX_CAND], cand_seed_z[CPL_MAX_CAND];
 } cpl_study;
 /* Candidates x concentrations, and the prices (cpl_rank.c): called by
  * cpl_study_resolve once the candidates are resolved; problems become
@@ -186,7 +189,7 @@ const pc_schema *cpl_study_schema(void);
  * like --set), resolved, then the candidate factors and the two z scores
  * applied (cpl_config.c). PC_ERR_CONFIG with the first diagnostic when the
  * sampled config does not resolve. */
-pc_status cpl_study_sample(pc_cfg *cfg, const cpl_uq_spec *uq, const double *x, cpl_study *out);
+pc_status cpl_study_sample(pc_cfg *cfg, const cpl_uq_spec *uq, const double *x, int ncx, cpl_study *out);
 /* For `propcond check` (cli/kinds.c). */
 pc_status cpl_study_cfg_check(pc_cfg *cfg);
 
@@ -195,7 +198,8 @@ typedef struct {
   int d, ncand;
   long n;               /* N */
   long nrows;           /* 2N (A, B), + d N (AB_i) with sensitivity */
-  double *x;            /* nrows x d sampled values, SI (rows: A, then B, then AB_0 .. AB_d-1) */
+  int dx;               /* design columns (cpl_uq_columns: d, plus ncand - 1 per input drawn per candidate) */
+  double *x;            /* nrows x dx sampled values, SI (rows: A, then B, then AB_0 .. AB_d-1) */
   double *f, *fd;       /* nrows x ncand: the ranking metric, the same with Darcy flow (NAN: failed) */
   int *row_failed;      /* nrows: failed runs in the row */
   char (*row_msg)[256]; /* nrows: the first failure's message ("" none) */

@@ -28,6 +28,16 @@ static double trunc_normal(double u, double mu, double sd, double lo, double hi)
   return fmin(fmax(x, lo), hi);
 }
 
+int cpl_uq_columns(const cpl_uq_spec *uq, int ncand, int *off)
+{
+  int k = 0;
+  for (int i = 0; i < uq->n; i++) {
+    if (off) off[i] = k;
+    k += uq->in[i].per_candidate && ncand > 0 ? ncand : 1;
+  }
+  return k;
+}
+
 double cpl_uq_quantile(const cpl_uq_input *in, double u)
 {
   u = clamp_u(u);

@@ -41,6 +41,11 @@ typedef struct {
   double lo, hi; /* truncation: the key's allowed range (SI) */
   char unit[32]; /* SI unit of the key ("" dimensionless) */
   size_t offset; /* CPL_UQ_CANDIDATE: offsetof(cpl_proppant, field) */
+  /* 1: one independent draw per candidate (targets CPL_UQ_CANDIDATE,
+   * CPL_UQ_Z_ERROR, CPL_UQ_Z_SEED): ncand design columns that the Sobol'
+   * analysis swaps together (a group input); 0: one draw shared by every
+   * candidate (common random numbers) */
+  int per_candidate;
 } cpl_uq_input;
 
 enum { CPL_UQ_LHS = 0, CPL_UQ_SOBOL = 1 };
@@ -55,6 +60,11 @@ typedef struct {
   int sensitivity; /* 1: also the d x N AB_i rows for the Sobol' indices */
   long bootstrap;  /* bootstrap resamples of the indices' intervals (0: none) */
 } cpl_uq_spec;
+
+/* Design columns of the inputs for ncand candidates (an input drawn per
+ * candidate has ncand, the others 1); off[i] (if off) the first column of
+ * input i. */
+int cpl_uq_columns(const cpl_uq_spec *uq, int ncand, int *off);
 
 /* The value of input `in` at probability u in (0, 1) (inverse CDF), the
  * normal and lognormal truncated to [in->lo, in->hi]: u maps into the CDF's

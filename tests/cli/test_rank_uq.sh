@@ -131,6 +131,43 @@ cmp -s "$T/x/rank_uncertainty_metric.csv" "$T/y/rank_uncertainty_metric.csv" && 
 "$P" rank "$T/u.yaml" --set uncertainty.seed=6 -o "$T/w.h5" -q >/dev/null 2>&1 && "$P" export "$T/w.h5" --csv "$T/z" -q 2>/dev/null
 cmp -s "$T/x/rank_uncertainty_metric.csv" "$T/z/rank_uncertainty_metric.csv" && bad "another seed, same numbers" || ok
 
+# an input drawn per candidate (per_candidate: true) is one design column per
+# candidate, a group the AB_i rows swap together. With the response's error
+# drawn independently for the two close candidates, coarse is no longer ahead
+# in every sample (with the common score above it is: P = 1).
+cfg "$T/i.yaml" lhs
+sed -i 's/{key: response.z_error, dist: normal, mean: 0, sd: 1}/{key: response.z_error, dist: normal, mean: 0, sd: 1, per_candidate: true}/' "$T/i.yaml"
+grep -q "per_candidate: true" "$T/i.yaml" || bad "per_candidate not in the test config"
+"$P" rank "$T/i.yaml" -o "$T/i.h5" -q >"$T/out" 2>"$T/err" && ok || bad "per candidate: $(tail -2 "$T/err")"
+grep -q "response.z_error .*normal 0 sd 1 , drawn for each candidate" "$T/out" && ok ||
+  bad "input line: $(grep z_error "$T/out" | head -1)"
+grep -q "coarse 0.59 mm > fine 0.56 mm: P = .*NOT separated" "$T/out" && ok || bad "pair: $(grep ' > ' "$T/out")"
+"$P" export "$T/i.h5" --csv "$T/ix" -q 2>"$T/err" || bad "export: $(tail -2 "$T/err")"
+python3 - "$T/ix" <<'PY' && ok || bad "per-candidate design"
+import csv, sys
+d = sys.argv[1]
+def rows(n):
+    with open(f"{d}/rank_uncertainty_{n}.csv") as f:
+        r = list(csv.reader(f))
+    return r[0], [[float(v) for v in row] for row in r[1:]]
+hd, des = rows("design")
+assert hd[:3] == ["site.shmin", "mechanisms.creep.c", "candidates.sigma0"], hd
+assert sorted(hd[3:]) == ["response.z_error[coarse 0.59 mm]", "response.z_error[fine 0.56 mm]"], hd
+N, D = 8, 4                       # 4 inputs (Sobol' groups), 5 design columns
+assert len(des) == N * (2 + D), len(des)
+group = [0, 1, 2, 3, 3]           # design column -> input
+for i in range(D):
+    for j in range(N):
+        ab = des[2 * N + i * N + j]
+        for k in range(5):
+            assert ab[k] == (des[N + j][k] if group[k] == i else des[j][k]), (i, j, k)
+assert any(r[3] != r[4] for r in des[:2 * N]), "the two candidates' scores are one"
+hp, pg = rows("p_greater")
+hm, _ = rows("metric")
+c, f = hm.index("coarse 0.59 mm"), hm.index("fine 0.56 mm")
+assert 0 < pg[c][f] < 1, pg
+PY
+
 # the Sobol' sequence design runs too
 cfg "$T/s.yaml" sobol
 "$P" rank "$T/s.yaml" -q >"$T/out" 2>"$T/err" && ok || bad "sobol design: $(tail -2 "$T/err")"
