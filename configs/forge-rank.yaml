@@ -94,6 +94,7 @@ uncertainty:
     - {key: rock.poisson_ratio, dist: uniform, low: 0.26, high: 0.30}          # FORGE.md: 0.26-0.30
     - {key: rock.thermal_expansion, dist: uniform, low: 1e-6 1/K, high: 9e-6 1/K}  # models 1-2e-6, lab granite 6-9e-6
     - {key: mechanisms.thermal.factor, dist: uniform, low: 0, high: 1}         # FORGE.md: geometry factor in [0, 1]
+    - {key: "schedule[4].pressure", dist: uniform, low: 12 MPa, high: 21 MPa}  # production: FORGE.md pore pressure 22-26 less 5-10 MPa drawdown
     - {key: mechanisms.creep.c, dist: uniform, low: 0.01, high: 0.03}          # docs/coupling.md: 0.01-0.03 (Mesri)
     - {key: mechanisms.creep.tau_c, dist: uniform, low: 10 min, high: 5 h}     # docs/coupling.md: 10 min-5 h tried (no source)
     # The response's error and the DEM seed scatter are drawn for each candidate
@@ -101,6 +102,6 @@ uncertainty:
     # how strongly one surrogate's errors at two products are correlated is not
     # measured; independent is the reading that claims no separation it cannot
     # show (docs/study.md: with one common score, as until 2026-12-17, the top
-    # pair reads separated, P = 0.92; drawn per candidate, P = 0.75).
+    # pair reads separated, P = 0.92; drawn per candidate no pair is).
     - {key: response.z_error, dist: normal, mean: 0, sd: 1, per_candidate: true}  # the response's stated 1-sigma error of K
     - {key: response.z_seed, dist: normal, mean: 0, sd: 1, per_candidate: true}   # the DEM seed scatter (surrogate only)

@@ -579,6 +579,41 @@ static void resolve_uq_input(pc_cfg *cfg, const pc_node *item, const char *label
     in.target = path[11] == 'e' ? CPL_UQ_Z_ERROR : CPL_UQ_Z_SEED;
     in.lo = -5;
     in.hi = 5;
+  } else if (strncmp(path, "schedule[", 9) == 0) {
+    /* schedule[i].pressure | temperature | duration: one phase's field, in
+     * the phase key's own unit and range (resolve_schedule) */
+    int ph = -1, nread = 0;
+    char field[16] = "";
+    if (sscanf(path, "schedule[%d].%15[a-z]%n", &ph, field, &nread) != 2 || path[nread] != '\0' || ph < 0 ||
+        ph >= s->model.nphases ||
+        (strcmp(field, "pressure") != 0 && strcmp(field, "temperature") != 0 &&
+         strcmp(field, "duration") != 0)) {
+      snprintf(key, sizeof key, "%s.key", label);
+      pc_cfg_error(cfg, kn, key,
+                   "'%s' is not a phase field an input can sample (allowed: schedule[i].pressure, "
+                   "schedule[i].temperature, schedule[i].duration with i in [0, %d], the schedule's phases)",
+                   path, s->model.nphases - 1);
+      pc_node_mark_used(cfg, item);
+      return;
+    }
+    in.target = CPL_UQ_PHASE;
+    in.phase = ph;
+    if (field[0] == 'p') {
+      in.offset = offsetof(cpl_phase, p_fluid);
+      unit = "Pa";
+      in.lo = 0;
+      in.hi = 1e9;
+    } else if (field[0] == 't') {
+      in.offset = offsetof(cpl_phase, T_fluid);
+      unit = "K";
+      in.lo = 200;
+      in.hi = 1000;
+    } else {
+      in.offset = offsetof(cpl_phase, duration);
+      unit = "s";
+      in.lo = 1e-6;
+      in.hi = 3.2e10;
+    }
   } else if (strncmp(path, "candidates.", 11) == 0) {
     int f = -1;
     for (int i = 0; i < UQ_NCAND_FIELDS; i++)
@@ -607,7 +642,7 @@ static void resolve_uq_input(pc_cfg *cfg, const pc_node *item, const char *label
           cfg, kn, key,
           "'%s' is not a numeric key an input can sample (allowed: a real or quantity key of life, site, "
           "rock, fracture, mechanisms or response, as `propcond check` lists them; candidates.<field> as "
-          "a factor; response.z_error, response.z_seed)",
+          "a factor; response.z_error, response.z_seed; schedule[i].pressure, temperature, duration)",
           path);
       pc_node_mark_used(cfg, item);
       return;
@@ -692,7 +727,7 @@ static void resolve_uq_input(pc_cfg *cfg, const pc_node *item, const char *label
   in_cfg c;
   memset(&c, 0, sizeof c);
   if (pc_cfg_resolve_node(cfg, &sch, item, label, &c) != PC_OK) return;
-  if (c.per_candidate && in.target == CPL_UQ_KEY) {
+  if (c.per_candidate && (in.target == CPL_UQ_KEY || in.target == CPL_UQ_PHASE)) {
     snprintf(key, sizeof key, "%s.per_candidate", label);
     pc_cfg_error(cfg, pc_cfg_get(cfg, item, "per_candidate"), key,
                  "'%s' is one config value for every candidate: it cannot be drawn per candidate (allowed "
@@ -834,6 +869,7 @@ pc_status cpl_study_sample(pc_cfg *cfg, const cpl_uq_spec *uq, const double *x, 
       else if (in->target == CPL_UQ_Z_SEED)
         out->cand_seed_z[j] = v;
     }
+    if (in->target == CPL_UQ_PHASE) *(double *)((char *)&out->model.phases[in->phase] + in->offset) = xi[0];
     if (!in->per_candidate && in->target == CPL_UQ_Z_ERROR) out->model.response_z = xi[0];
     if (!in->per_candidate && in->target == CPL_UQ_Z_SEED) out->seed_z = xi[0];
   }

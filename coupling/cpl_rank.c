@@ -1625,19 +1625,20 @@ static void uq_dist_text(char *buf, size_t n, const cpl_uq_input *in)
       in->target == CPL_UQ_CANDIDATE
           ? (in->per_candidate ? " x each candidate's, drawn for each candidate" : " x each candidate's")
           : (in->per_candidate ? ", drawn for each candidate" : "");
+  const char *sp = du[0] ? " " : ""; /* no space before an empty unit */
   switch (in->dist) {
   case CPL_DIST_UNIFORM:
-    snprintf(buf, n, "uniform %.4g-%.4g %s%s", in->a / sc - off, in->b / sc - off, du, tag);
+    snprintf(buf, n, "uniform %.4g-%.4g%s%s%s", in->a / sc - off, in->b / sc - off, sp, du, tag);
     break;
   case CPL_DIST_NORMAL:
-    snprintf(buf, n, "normal %.4g sd %.4g %s%s", in->a / sc, in->b / sc, du, tag);
+    snprintf(buf, n, "normal %.4g sd %.4g%s%s%s", in->a / sc, in->b / sc, sp, du, tag);
     break;
   case CPL_DIST_LOGNORMAL:
-    snprintf(buf, n, "lognormal median %.4g %s, sd(ln) %.3g%s", in->a / sc, du, in->b, tag);
+    snprintf(buf, n, "lognormal median %.4g%s%s, sd(ln) %.3g%s", in->a / sc, sp, du, in->b, tag);
     break;
   default:
-    snprintf(buf, n, "triangular %.4g-%.4g-%.4g %s%s", in->a / sc - off, in->c / sc - off, in->b / sc - off,
-             du, tag);
+    snprintf(buf, n, "triangular %.4g-%.4g-%.4g%s%s%s", in->a / sc - off, in->c / sc - off, in->b / sc - off,
+             sp, du, tag);
   }
 }
 

@@ -28,8 +28,9 @@ extern const char *const cpl_dist_names[CPL_NDIST]; /* "uniform", "normal", "log
 
 /* What an input moves (cpl_rank.c applies it): a config key (set like --set),
  * a factor on one field of every candidate, or a standard-normal score of the
- * pack response's stated error / of the DEM seed-to-seed scatter. */
-typedef enum { CPL_UQ_KEY = 0, CPL_UQ_CANDIDATE, CPL_UQ_Z_ERROR, CPL_UQ_Z_SEED } cpl_uq_target;
+ * pack response's stated error / of the DEM seed-to-seed scatter, or one
+ * field of one phase of the schedule (schedule[i].pressure, ...). */
+typedef enum { CPL_UQ_KEY = 0, CPL_UQ_CANDIDATE, CPL_UQ_Z_ERROR, CPL_UQ_Z_SEED, CPL_UQ_PHASE } cpl_uq_target;
 
 typedef struct {
   char key[128]; /* config key path ("site.shmin", "candidates.sigma0", "response.z_error") */
@@ -40,7 +41,9 @@ typedef struct {
   double a, b, c;
   double lo, hi; /* truncation: the key's allowed range (SI) */
   char unit[32]; /* SI unit of the key ("" dimensionless) */
-  size_t offset; /* CPL_UQ_CANDIDATE: offsetof(cpl_proppant, field) */
+  size_t
+      offset; /* CPL_UQ_CANDIDATE: offsetof(cpl_proppant, field); CPL_UQ_PHASE: offsetof(cpl_phase, field) */
+  int phase;  /* CPL_UQ_PHASE: the phase's index in the schedule */
   /* 1: one independent draw per candidate (targets CPL_UQ_CANDIDATE,
    * CPL_UQ_Z_ERROR, CPL_UQ_Z_SEED): ncand design columns that the Sobol'
    * analysis swaps together (a group input); 0: one draw shared by every

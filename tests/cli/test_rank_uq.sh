@@ -139,7 +139,7 @@ cfg "$T/i.yaml" lhs
 sed -i 's/{key: response.z_error, dist: normal, mean: 0, sd: 1}/{key: response.z_error, dist: normal, mean: 0, sd: 1, per_candidate: true}/' "$T/i.yaml"
 grep -q "per_candidate: true" "$T/i.yaml" || bad "per_candidate not in the test config"
 "$P" rank "$T/i.yaml" -o "$T/i.h5" -q >"$T/out" 2>"$T/err" && ok || bad "per candidate: $(tail -2 "$T/err")"
-grep -q "response.z_error .*normal 0 sd 1 , drawn for each candidate" "$T/out" && ok ||
+grep -q "response.z_error .*normal 0 sd 1, drawn for each candidate" "$T/out" && ok ||
   bad "input line: $(grep z_error "$T/out" | head -1)"
 grep -q "coarse 0.59 mm > fine 0.56 mm: P = .*NOT separated" "$T/out" && ok || bad "pair: $(grep ' > ' "$T/out")"
 "$P" export "$T/i.h5" --csv "$T/ix" -q 2>"$T/err" || bad "export: $(tail -2 "$T/err")"
@@ -167,6 +167,39 @@ hm, _ = rows("metric")
 c, f = hm.index("coarse 0.59 mm"), hm.index("fine 0.56 mm")
 assert 0 < pg[c][f] < 1, pg
 PY
+
+# a phase of the schedule as an input (schedule[i].pressure): the fluid
+# pressure lowers the effective closure stress s' = Shmin - p_f, so each
+# candidate's conductivity rises with it, sample by sample (monotone: the
+# metric sorted by the sampled pressure is sorted too)
+{ sed '/^uncertainty:/,$d' "$S/configs/tiny-rank.yaml"
+  printf 'uncertainty:\n  samples: 8\n  seed: 3\n  sensitivity: false\n  inputs:\n'
+  printf '    - {key: "schedule[0].pressure", dist: uniform, low: 12 MPa, high: 21 MPa}\n'; } >"$T/ph.yaml"
+"$P" rank "$T/ph.yaml" -o "$T/ph.h5" -q >"$T/out" 2>"$T/err" && ok || bad "phase input: $(tail -2 "$T/err")"
+grep -q "schedule\[0\].pressure .*uniform 12-21 MPa" "$T/out" && ok || bad "phase input line: $(grep schedule "$T/out")"
+"$P" export "$T/ph.h5" --csv "$T/phx" -q 2>"$T/err" || bad "export: $(tail -2 "$T/err")"
+python3 - "$T/phx" <<'PY' && ok || bad "conductivity rises with the phase's fluid pressure"
+import csv, sys
+d = sys.argv[1]
+def rows(n):
+    with open(f"{d}/rank_uncertainty_{n}.csv") as f:
+        r = list(csv.reader(f))
+    return r[0], [[float(v) for v in row] for row in r[1:]]
+hd, des = rows("design")
+hm, met = rows("metric")
+assert hd == ["schedule[0].pressure"], hd
+p = [r[0] for r in des]
+assert min(p) >= 12e6 and max(p) <= 21e6 and max(p) - min(p) > 4e6, (min(p), max(p))
+for c in range(len(hm)):
+    m = [r[c] for r in met]
+    order = sorted(range(len(p)), key=lambda i: p[i])
+    assert all(m[order[k]] < m[order[k + 1]] for k in range(len(p) - 1)), (hm[c], p, m)
+PY
+"$P" check "$T/ph.yaml" --set 'uncertainty.samples=8' -q >/dev/null 2>&1 || bad "check of the phase input"
+sed 's/schedule\[0\].pressure/schedule[1].pressure/' "$T/ph.yaml" >"$T/ph2.yaml"
+"$P" rank "$T/ph2.yaml" -q >/dev/null 2>"$T/err"
+[ $? -eq 2 ] && grep -q "schedule\[i\].pressure, schedule\[i\].temperature, schedule\[i\].duration with i in \[0, 0\]" "$T/err" && ok ||
+  bad "a phase past the schedule: $(tail -1 "$T/err")"
 
 # the Sobol' sequence design runs too
 cfg "$T/s.yaml" sobol
