@@ -10,7 +10,7 @@ endif()
 # scene struct, kernels, counters) is the engine's own.
 pc_library(pcdem SOURCES ${PC_DEM_SRC}
            PUBLIC_HEADERS crush.h dem.h dem_run.h frm.h frm_params.h frm_single.h proppant.h
-           INTERNAL_HEADERS dem_internal.h servo.h
+           INTERNAL_HEADERS dem_internal.h params_table.h servo.h
            LINK pccore GSL::gsl m)
 target_compile_definitions(pcdem PUBLIC PC_WITH_FRM=${PC_HAVE_FRM})
 # One scene's step loop on threads (dem_params.threads; results do not depend

@@ -22,6 +22,7 @@
 #include "dem_internal.h"
 #include "dem_run.h"
 #include "frm.h"
+#include "params_table.h"
 #include "pc_schema.h"
 #include "servo.h"
 
@@ -240,61 +241,8 @@ static pc_status write_params(pc_store *st, const char *group, const dem_params 
 {
   char g[512];
   snprintf(g, sizeof g, "%s/params", group);
-  PC_TRY(pc_store_group(st, g));
-  struct {
-    const char *k;
-    double v;
-  } d[] = {{"seed", (double)p->seed},
-           {"cell_diameter_m", p->cell_diameter},
-           {"cell_height_m", p->cell_height},
-           {"particle_diameter_m", p->particle_diameter},
-           {"particle_count", (double)dem_params_count(p)},
-           {"particle_density_kg_m3", p->particle_density},
-           {"void_ratio_target", p->void_ratio},
-           {"size_spread", p->size_spread},
-           {"youngs_modulus_Pa", p->youngs_modulus},
-           {"poisson_ratio", p->poisson_ratio},
-           {"friction", p->friction},
-           {"wall_stiffness_Pa", p->wall_stiffness},
-           {"wall_shear_stiffness_Pa", p->wall_shear_stiffness},
-           {"wall_friction", p->wall_friction},
-           {"damping_local", p->damping_local},
-           {"gravity_m_s2", p->gravity},
-           {"safety_factor", p->safety_factor},
-           {"time_step_s", p->time_step},
-           {"pack_friction", p->pack_friction},
-           {"pack_growth_steps", (double)p->pack_growth_steps},
-           {"pack_gravity_factor", p->pack_gravity_factor},
-           {"pack_ke_tol", p->pack_ke_tol},
-           {"pack_ubf_tol", p->pack_ubf_tol},
-           {"pack_max_steps", (double)p->pack_max_steps},
-           {"loading_velocity_m_s", p->loading_velocity},
-           {"target_stress_Pa", p->target_stress},
-           {"max_strain", p->max_strain},
-           {"density_scaling", p->density_scaling},
-           {"strain_increment", p->strain_increment},
-           {"breakage_enabled", p->breakage.enabled},
-           {"breakage_strength_mode", p->breakage.strength_mode},
-           {"breakage_sigma0_Pa", p->breakage.sigma0},
-           {"breakage_d_ref_m", p->breakage.d_ref},
-           {"breakage_weibull_m", p->breakage.weibull_m},
-           {"breakage_check_every", (double)p->breakage.check_every},
-           {"breakage_min_diameter_m", p->breakage.min_diameter},
-           {"breakage_fines", p->breakage.fines},
-           {"breakage_ubf_tol", p->breakage.ubf_tol},
-           {"breakage_max_cycles", (double)p->breakage.max_cycles}};
-  for (size_t i = 0; i < sizeof d / sizeof d[0]; i++)
-    PC_TRY(pc_store_attr_double(st, g, d[i].k, d[i].v));
-  PC_TRY(pc_store_attr_str(st, g, "breakage_scheme", p->breakage.scheme));
-  if (p->cell_shape == DEM_CELL_PERIODIC) { /* (cylinder stores are as before the periodic cell) */
-    PC_TRY(pc_store_attr_str(st, g, "cell_shape", "periodic"));
-    PC_TRY(pc_store_attr_double(st, g, "cell_width_m", dem_params_cell_width(p)));
-  }
-  if (p->snapshot_stresses.n > 0) {
-    char sp[600];
-    snprintf(sp, sizeof sp, "%s/snapshot_stresses", g);
-    PC_TRY(pc_store_write_doubles(st, sp, "Pa", (size_t)p->snapshot_stresses.n, p->snapshot_stresses.v));
-  }
+  /* every parameter the table (params_table.c) marks for the store */
+  PC_TRY(dem_params_store(st, g, p));
   if (cfg_text) {
     char tp[600];
     snprintf(tp, sizeof tp, "%s/params_text", group);
@@ -725,76 +673,19 @@ static pc_status resume_state(dem_run *run)
  * A prepared pack is that state (the scene as dem_scene_save writes it, the
  * pack counters, the preparation's log) in a file of its own, named by the
  * hash of the key text below, found again by any run with the same key. */
-#define PACK_FORMAT 1
-
-static void key_add(char *buf, size_t cap, size_t *len, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
-static void key_add(char *buf, size_t cap, size_t *len, const char *fmt, ...)
-{
-  if (*len >= cap) return;
-  va_list ap;
-  va_start(ap, fmt);
-  int k = vsnprintf(buf + *len, cap - *len, fmt, ap);
-  va_end(ap);
-  if (k > 0) *len += (size_t)k;
-}
+/* 2: the key's lines are generated from the parameter table (params_table.c):
+ * the store's names, the classes as three lines, the resolved particle count. */
+#define PACK_FORMAT 2
 
 unsigned long long dem_pack_key(const dem_params *p, char *text, size_t cap)
 {
-  /* Exactly what dem_scene_create and dem_pack_prepare_ex (with the steps,
-   * contact laws and servo functions they call) read, every double at 17
-   * digits (the value, not its config spelling: 0.42 mm and 0.420 mm share a
-   * pack). Not read there, so not here: the loading (speed, control, strain
-   * limit, density scaling), the records and snapshots, and every breakage
-   * parameter but `enabled` (FRM draws its strengths from a stream of its own
-   * at the start of loading, frm.c; `enabled` sizes the scene and picks the
-   * force loop that tracks F_max), the threads (results do not depend on
-   * them) and the product's name (its classes are here). target_stress is
-   * read: a pack pressing on the platen by more than 1 % of it is lifted off
-   * (pack.c, relax). */
+  /* The DEM_PAR_PACK rows of the parameter table (params_table.c, which says
+   * what the preparation reads and why), every double at 17 digits (the
+   * value, not its config spelling: 0.42 mm and 0.420 mm share a pack). */
   size_t len = 0;
-  key_add(text, cap, &len, "dem_pack %d\nmodel_version %s\nseed %ld\n", PACK_FORMAT, DEM_MODEL_VERSION,
-          p->seed);
-  const struct {
-    const char *k;
-    double v;
-  } d[] = {{"cell_diameter", p->cell_diameter},
-           {"cell_height", p->cell_height},
-           {"particle_diameter", p->particle_diameter},
-           {"particle_count", (double)p->particle_count},
-           {"particle_density", p->particle_density},
-           {"void_ratio", p->void_ratio},
-           {"size_spread", p->size_spread},
-           {"youngs_modulus", p->youngs_modulus},
-           {"poisson_ratio", p->poisson_ratio},
-           {"friction", p->friction},
-           {"wall_stiffness", p->wall_stiffness},
-           {"wall_shear_stiffness", p->wall_shear_stiffness},
-           {"wall_friction", p->wall_friction},
-           {"damping_local", p->damping_local},
-           {"gravity", p->gravity},
-           {"safety_factor", p->safety_factor},
-           {"time_step", p->time_step},
-           {"pack_friction", p->pack_friction},
-           {"pack_growth_steps", (double)p->pack_growth_steps},
-           {"pack_gravity_factor", p->pack_gravity_factor},
-           {"pack_ke_tol", p->pack_ke_tol},
-           {"pack_ubf_tol", p->pack_ubf_tol},
-           {"pack_max_steps", (double)p->pack_max_steps},
-           {"target_stress", p->target_stress},
-           {"breakage_enabled", (double)p->breakage.enabled}};
-  for (size_t i = 0; i < sizeof d / sizeof d[0]; i++)
-    key_add(text, cap, &len, "%s %.17g\n", d[i].k, d[i].v);
-  /* The cell's shape and side shape the pack too (pack.c places the cloud in
-   * the box, every area is L^2). Only a periodic cell adds the lines, so a
-   * cylinder's key is what it was before the periodic cell (and its packs
-   * stay valid); without them a periodic run would load a cylinder's pack of
-   * the same inputs (the two branches were written apart and merged). */
-  if (p->cell_shape == DEM_CELL_PERIODIC)
-    key_add(text, cap, &len, "cell_shape periodic\ncell_width %.17g\n", dem_params_cell_width(p));
-  key_add(text, cap, &len, "psd_classes %d\n", p->psd_n);
-  for (int k = 0; k < p->psd_n && k < DEM_PSD_MAX; k++)
-    key_add(text, cap, &len, "psd %.17g %.17g %.17g\n", p->psd_lo[k], p->psd_hi[k], p->psd_mass[k]);
+  int k = snprintf(text, cap, "dem_pack %d\nmodel_version %s\n", PACK_FORMAT, DEM_MODEL_VERSION);
+  if (k > 0) len = (size_t)k;
+  dem_params_key_text(p, text, cap, &len);
   if (cap > 0 && len >= cap) text[cap - 1] = '\0';
   return pc_hash64(PC_HASH_INIT, text, strlen(text));
 }
