@@ -278,8 +278,10 @@ static void perturb(const dem_param_row *r, dem_params *p)
     break;
   case DEM_PAR_LIST: {
     pc_list *l = (pc_list *)f;
-    l->v[l->n] = l->n ? 2 * l->v[l->n - 1] : 1e6;
-    l->n++;
+    if (l->n < 0 || l->n >= PC_LIST_MAX)
+      l->n = 0; /* (the list changes either way) */
+    else
+      l->v[l->n] = l->n ? 2 * l->v[l->n - 1] : 1e6, l->n++;
   } break;
   }
 }
