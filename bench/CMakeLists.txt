@@ -21,3 +21,7 @@ pc_bench(work_precision LINK pccpl pcsur pcdem pccore)
 # section 7); the direct GP is the interpolator table's entry (sur_internal.h),
 # so it is built inside pcsur.
 pc_bench(sur_query INSIDE pcsur LINK pcsur pcdem pccore)
+# the reference breakable scene's figures at stresses over runs, by
+# pc_curve_at (docs/breakage.md, "The two strength readings";
+# bench/strength_readings.sh)
+pc_bench(strength_readings LINK pccore)

@@ -43,7 +43,9 @@ records:
   snapshot_stresses: [5 MPa, 10 MPa, 20 MPa, 35 MPa]
 breakage:
   enabled: true
-  strength: deterministic        # deterministic strength per size (or weibull: per-particle draws)
+  strength: weibull              # per-particle Weibull draws (McDowell-de Bono), the reading of the study's m = 3
+                                 # (issue 14; deterministic: sigma_s(d) for every grain; docs/breakage.md
+                                 # "The two strength readings")
   sigma0: 90 MPa                 # characteristic strength at d_ref (study)
   d_ref: 0.7 mm                  # (study)
   weibull_m: 3                   # Weibull modulus (study)
