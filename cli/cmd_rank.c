@@ -75,6 +75,14 @@ int pc_cli_cpl_open_study(pc_cli_env *env, const char *cmd, const pc_cli_cpl_opt
     pc_cfg_print_diags(*cfg, stderr);
     return PC_EXIT_USAGE;
   }
+  /* a product candidate says where its values came from (a type default
+   * where the sheet has none: the sigma0 of a product without a strength
+   * section is the one a reader must not mistake for the sheet's) */
+  for (int i = 0; !o->common.quiet && i < pc_cfg_nresolved(*cfg); i++) {
+    const pc_resolved *r = pc_cfg_resolved(*cfg, i);
+    if (strncmp(r->path, "candidates.products[", 20) == 0)
+      fprintf(stderr, "propcond %s: %s: %s\n", cmd, r->path, r->text);
+  }
   env->ctx->interrupt = env->interrupted;
   return PC_EXIT_OK;
 }

@@ -9,8 +9,9 @@
  * d10/d50/d90 from the sieve analysis, the nominal size from the mesh, and
  * the void ratio implied by the densities, e = ASG rho_w / rho_bulk - 1.
  *
- * Products are not yet used by the DEM, the grid or the ranking (a later
- * step of issue 14); docs/config.md, "kind: proppant". All values SI.
+ * A DEM scene packs a product (particles.product) and rank/table take one as
+ * a candidate (candidates.products, coupling/cpl_config.c); grids do not yet;
+ * docs/config.md, "kind: proppant". All values SI.
  * Thread safety: no shared state; the functions are reentrant. */
 #ifndef DEM_PROPPANT_H
 #define DEM_PROPPANT_H
