@@ -514,8 +514,11 @@ static void resolve_distribution(pc_cfg *cfg, dem_params *p)
 }
 
 /* particles.product: a `kind: proppant` file gives the size classes (its
- * sieve analysis), the grain density (ASG x 1000 kg/m^3) and e0 (from the
- * bulk density), each unless the scene gives it. Diagnostics at the key. */
+ * sieve analysis), the grain density (ASG x 1000 kg/m^3), e0 (from the
+ * bulk density) and, where it has a strength section (a data sheet's
+ * single-grain strength, or the one `propcond calibrate` fitted), sigma0, m
+ * and d_ref of the breakage, each unless the scene gives it. Diagnostics at
+ * the key. */
 static void apply_product(pc_cfg *cfg, dem_params *p)
 {
   const char *key = "particles.product";
@@ -646,6 +649,28 @@ static void apply_product(pc_cfg *cfg, dem_params *p)
              "%.6g (ASG x 1000 kg/m^3 / bulk density - 1 = %.4g x 1000 / %.6g - 1 of product %s)", e, pr.asg,
              pr.bulk_density, pr.name);
     pc_cfg_note_resolved(cfg, "particles.void_ratio", txt, e, "");
+  }
+  /* single-grain strength: a calibrated product runs at its calibration.
+   * Key by key, like the rest: a scene that sets breakage.sigma0 (calibrate
+   * itself, a grid point) keeps its own. The grain modulus of a sheet is not
+   * taken: the scene's contact modulus sets its time step (docs/dem.md). */
+  if (pr.has_strength) {
+    const struct {
+      const char *key, *unit;
+      double *dst, v, show;
+      const char *su;
+    } st[3] = {
+        {"breakage.sigma0", "Pa", &p->breakage.sigma0, pr.sigma0, pr.sigma0 * 1e-6, "MPa"},
+        {"breakage.weibull_m", "", &p->breakage.weibull_m, pr.weibull_m, pr.weibull_m, ""},
+        {"breakage.d_ref", "m", &p->breakage.d_ref, pr.d_ref, pr.d_ref * 1e3, "mm"},
+    };
+    for (int k = 0; k < 3; k++) {
+      if (given(cfg, st[k].key)) continue;
+      *st[k].dst = st[k].v;
+      snprintf(txt, sizeof txt, "%.6g%s%s (strength of product %s: %.200s)", st[k].show,
+               st[k].su[0] ? " " : "", st[k].su, pr.name, pr.strength_source);
+      pc_cfg_note_resolved(cfg, st[k].key, txt, st[k].v, st[k].unit);
+    }
   }
 }
 

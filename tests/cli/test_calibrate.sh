@@ -63,5 +63,17 @@ for k in "diameter: 6 mm" "sigma0: 170 MPa" "d_ref: 0.6 mm" "weibull_m: 4.2" "mi
   grep -q "^ *$k" "$S/configs/crush-carbolite-20-40.yaml" || bad "the shipped config lacks '$k'"
   grep -q "$k" "$S/cli/cmd_calibrate.c" || bad "the preset lacks '$k'"
 done
+# the calibrated strength reaches a DEM scene on the calibrated product (key
+# by key: a scene that sets breakage.sigma0 keeps its own)
+s0=$(sed -n 's/^  sigma0: \([0-9.e+-]*\) MPa.*/\1/p' "$T/cal.yaml" | head -1)
+{ sed -e "s|proppants/carbolite-20-40.yaml|$T/cal.yaml|" "$S/configs/tiny-product-dem.yaml"
+  printf 'breakage:\n  enabled: true\n'; } >"$T/on-cal.yaml"
+"$P" check "$T/on-cal.yaml" >"$T/chk2" 2>&1
+grep -q "^breakage.sigma0 = $s0 MPa (strength of product" "$T/chk2" && ok "the scene runs at the calibrated sigma0" ||
+  bad "calibrated sigma0 $s0 MPa not used: $(grep 'breakage.sigma0' "$T/chk2")"
+grep -q "^breakage.d_ref = 0.6 mm (strength of product" "$T/chk2" && ok "and at its d_ref" ||
+  bad "d_ref: $(grep 'breakage.d_ref' "$T/chk2")"
+"$P" check "$T/on-cal.yaml" --set "breakage.sigma0=55 MPa" 2>&1 | grep -q "^breakage.sigma0 = 55 MPa" &&
+  ok "a scene's own sigma0 wins" || bad "the scene's sigma0 was overridden"
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
