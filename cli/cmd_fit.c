@@ -105,6 +105,13 @@ static void print_check(const sur_model *m, const sur_check_cell *c)
            c[b].cover1[SUR_Q_STRAIN], c[b].cover2[SUR_Q_STRAIN]);
   }
   if (out) printf("  (%ld held-out records lie outside the fitted domain: not counted)\n", out);
+  /* the sign test, per curve: is the surrogate biased, or only noisy? */
+  printf("  sign test of K per held-out curve (its mean error in the band; two-sided binomial p):");
+  for (int b = 0; b < SUR_NBANDS; b++)
+    if (c[b].above[SUR_Q_K] + c[b].below[SUR_Q_K] > 0)
+      printf(" %s%ld above / %ld below, p = %.3g%s", b ? "; " : "", c[b].above[SUR_Q_K], c[b].below[SUR_Q_K],
+             c[b].sign_p[SUR_Q_K], c[b].sign_p[SUR_Q_K] <= 0.05 ? " (biased)" : "");
+  printf("\n");
 }
 
 /* /surrogate/holdout_check: one row per stress band (docs/store.md). */
@@ -127,7 +134,13 @@ static pc_status write_check(pc_store *st, const sur_model *m, const sur_check_c
                                      "void_ratio_bias",
                                      "void_ratio_rmse",
                                      "void_ratio_cover1",
-                                     "void_ratio_cover2"};
+                                     "void_ratio_cover2",
+                                     "k_curves_above",
+                                     "k_curves_below",
+                                     "k_sign_p",
+                                     "strain_curves_above",
+                                     "strain_curves_below",
+                                     "strain_sign_p"};
   enum { NC = sizeof cols / sizeof cols[0] };
   const char *units[NC];
   for (int j = 0; j < NC; j++)
@@ -153,7 +166,13 @@ static pc_status write_check(pc_store *st, const sur_model *m, const sur_check_c
                     c[b].bias[SUR_Q_E],
                     c[b].rmse[SUR_Q_E],
                     c[b].cover1[SUR_Q_E],
-                    c[b].cover2[SUR_Q_E]};
+                    c[b].cover2[SUR_Q_E],
+                    (double)c[b].above[SUR_Q_K],
+                    (double)c[b].below[SUR_Q_K],
+                    c[b].sign_p[SUR_Q_K],
+                    (double)c[b].above[SUR_Q_STRAIN],
+                    (double)c[b].below[SUR_Q_STRAIN],
+                    c[b].sign_p[SUR_Q_STRAIN]};
     memcpy(r, v, sizeof v);
   }
   return pc_store_write_table(st, PC_PATH_SURROGATE "/holdout_check", NC, cols, units, SUR_NBANDS, d);

@@ -227,10 +227,17 @@ int sur_query_outside(const sur_model *m, const sur_point *p, double stress);
  * quantity: n, the signed bias (mean of surrogate - DEM), the RMSE, and the
  * coverage: the fraction of records with |surrogate - DEM| <= 1 and <= 2
  * stated sigma. `outside`: held-out records the model refuses (their point
- * lies outside its domain; not in n). Cells with n = 0 have NAN statistics. */
+ * lies outside its domain; not in n). Cells with n = 0 have NAN statistics.
+ * The sign test is per held-out curve, not per record (a curve's records
+ * share its packing and are not independent): `above` / `below` count the
+ * curves whose mean error in the band is > 0 / < 0 (exactly 0: neither),
+ * `sign_p` the two-sided exact binomial p-value of that split under
+ * P(above) = 1/2 (NAN without a signed curve). */
 typedef struct {
   long n, outside;
   double bias[SUR_NQ], rmse[SUR_NQ], cover1[SUR_NQ], cover2[SUR_NQ];
+  long above[SUR_NQ], below[SUR_NQ];
+  double sign_p[SUR_NQ];
 } sur_check_cell;
 pc_status sur_model_check_holdout(const sur_model *m, const sur_dataset *ds, sur_check_cell out[SUR_NBANDS]);
 /* Largest |tensor-grid prediction - direct interpolator prediction| of K/K0 met

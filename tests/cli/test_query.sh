@@ -140,5 +140,30 @@ else
   bad "held-out check (rc $rc): $cmp $(tail -3 "$T/h.err")"
 fi
 
+# the sign test per held-out curve (2 curves at 0.55 mm): the counts of each
+# band add up to at most the curves, p is the exact two-sided binomial one,
+# and the fit prints it
+python3 - "$T/chk.csv" <<'PY' && ok "sign test per held-out curve: counts and p" || bad "sign test columns"
+import csv, math, sys
+r = list(csv.reader(open(sys.argv[1])))
+h = r[0]
+seen = 0
+for row in r[1:]:
+    v = dict(zip(h, row))
+    a, b = float(v["k_curves_above"]), float(v["k_curves_below"])
+    n = a + b
+    assert a == int(a) and b == int(b) and n <= 2, (a, b)
+    if n == 0:
+        assert v["k_sign_p"].lower() == "nan", v["k_sign_p"]
+        continue
+    seen += 1
+    k = int(min(a, b))
+    want = min(1.0, 2 * sum(math.comb(int(n), i) for i in range(k + 1)) / 2 ** n)
+    assert abs(float(v["k_sign_p"]) - want) < 1e-12, (v["k_sign_p"], want)
+assert seen > 0, "no band with a signed curve"
+PY
+grep -q "sign test of K per held-out curve .* above / .* below, p = " "$T/h.out" && ok "fit prints the sign test" ||
+  bad "no sign test line: $(grep -i sign "$T/h.out")"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -11,7 +11,7 @@
 
 /* pc-test-cases: out_of_domain consistency recovers_truth auto_choice two_threads pack_roundtrip
  * store_roundtrip read_grid_store read_runner_store refine_spread alloc_failures read_current_grid
- * holdout_check */
+ * holdout_check holdout_sign */
 /* pc-test-cases-frm: read_runner_store */
 /* (its stored configs are breakable: they resolve as dem scenes only with the FRM module) */
 
@@ -683,6 +683,57 @@ static int holdout_check(void)
   return PC_TEST_RESULT;
 }
 
+/* The sign test of the held-out check is per curve: six held-out curves
+ * inside the box, each 1.5 stated sigma above the model's answer at every
+ * record (the DEM above the surrogate: every error negative), give 0 above,
+ * 6 below and the exact two-sided p = 2 (1/2)^6 = 0.03125 in every band;
+ * alternating +-1.5 sigma gives 3 / 3 and p = 1. */
+static int holdout_sign(void)
+{
+  PC_TEST_BEGIN();
+  pc_ctx ctx;
+  pc_ctx_init(&ctx);
+  sur_model *m = make_model(&ctx, "mcdowell", "loglin");
+  CHECK(m != NULL, "model");
+  if (!m) return PC_TEST_RESULT;
+  enum { NR = 69, NCURVE = 6 };
+  for (int alt = 0; alt < 2; alt++) {
+    sur_dataset *ds = NULL;
+    CHECK(sur_dataset_create(&ctx, &ds) == PC_OK, "dataset");
+    for (int c = 0; c < NCURVE; c++) {
+      const sur_point p = {(0.35 + 0.05 * c) * 1e-3, 75e6, 3};
+      double s[NR], e[NR], k[NR], eps[NR];
+      double z = alt && c % 2 ? -1.5 : 1.5;
+      for (int i = 0; i < NR; i++) {
+        s[i] = (i + 1) * 1e6;
+        sur_answer a;
+        CHECK(sur_query(m, &p, s[i], &a) == PC_OK, "query at d %g, %g", p.diameter, s[i]);
+        k[i] = a.k_ratio + z * a.k_ratio_err, eps[i] = a.strain + z * a.strain_err;
+        e[i] = a.void_ratio + z * a.void_ratio_err;
+      }
+      sur_curve_info in = {p.diameter, p.sigma0, p.weibull_m, c + 1, 0.9, 1};
+      CHECK(sur_dataset_add(ds, &in, NR, s, e, eps, k) == PC_OK, "add: %s", ctx.msg);
+    }
+    sur_check_cell cc[SUR_NBANDS];
+    CHECK(sur_model_check_holdout(m, ds, cc) == PC_OK, "check");
+    for (int b = 0; b < SUR_NBANDS; b++)
+      for (int q = 0; q < SUR_NQ; q++) {
+        if (!alt) {
+          CHECK(cc[b].above[q] == 0 && cc[b].below[q] == NCURVE, "band %d q %d: %ld above, %ld below", b, q,
+                cc[b].above[q], cc[b].below[q]);
+          CHECK_REL(cc[b].sign_p[q], 0.03125, 1e-12);
+        } else {
+          CHECK(cc[b].above[q] == 3 && cc[b].below[q] == 3, "alternating: %ld / %ld", cc[b].above[q],
+                cc[b].below[q]);
+          CHECK_REL(cc[b].sign_p[q], 1.0, 1e-12);
+        }
+      }
+    sur_dataset_destroy(&ds);
+  }
+  sur_model_destroy(&m);
+  return PC_TEST_RESULT;
+}
+
 int main(int argc, char **argv)
 {
   static const pc_test_case cases[] = {{"out_of_domain", out_of_domain},
@@ -697,6 +748,7 @@ int main(int argc, char **argv)
                                        {"refine_spread", refine_spread},
                                        {"alloc_failures", alloc_failures},
                                        {"read_current_grid", read_current_grid},
-                                       {"holdout_check", holdout_check}};
+                                       {"holdout_check", holdout_check},
+                                       {"holdout_sign", holdout_sign}};
   return pc_test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
