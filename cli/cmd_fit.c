@@ -342,22 +342,38 @@ static int run_fit(pc_cli_env *env, void *vopts)
     fprintf(stderr, "propcond fit: warning: %s: fitting %d point%s; left out %s\n", src, rs.used,
             rs.used == 1 ? "" : "s", leftout);
   if (o->holdout_every > 1) {
-    /* every K-th distinct grid point (all its seeds), in the store's order */
+    /* every K-th distinct grid point (all its seeds) in the order of diameter,
+     * sigma0, m: not the store's order, which is its points' hashes and so
+     * changes with DEM_MODEL_VERSION (a grid of three sizes then held out an
+     * end size, outside the fitted domain, instead of the middle one) */
     size_t nc = sur_dataset_ncurves(ds);
-    int ng = 0;
-    int *g = calloc(nc ? nc : 1, sizeof *g);
-    for (size_t i = 0; g && i < nc; i++) {
-      sur_curve_info a, b;
-      sur_dataset_curve(ds, i, &a, NULL, NULL, NULL, NULL, NULL);
-      g[i] = -1;
-      for (size_t j = 0; j < i && g[i] < 0; j++) {
-        sur_dataset_curve(ds, j, &b, NULL, NULL, NULL, NULL, NULL);
-        if (a.diameter == b.diameter && a.sigma0 == b.sigma0 && a.weibull_m == b.weibull_m) g[i] = g[j];
-      }
-      if (g[i] < 0) g[i] = ng++;
-      if (g[i] % o->holdout_every == o->holdout_every - 1) sur_dataset_set_holdout(ds, i, 1);
+    sur_curve_info *ci = calloc(nc ? nc : 1, sizeof *ci);
+    unsigned char *first = calloc(nc ? nc : 1, 1); /* the first curve of its grid point */
+    for (size_t i = 0; ci && first && i < nc; i++) {
+      sur_dataset_curve(ds, i, &ci[i], NULL, NULL, NULL, NULL, NULL);
+      first[i] = 1;
+      for (size_t j = 0; j < i && first[i]; j++)
+        if (ci[j].diameter == ci[i].diameter && ci[j].sigma0 == ci[i].sigma0 &&
+            ci[j].weibull_m == ci[i].weibull_m)
+          first[i] = 0;
     }
-    free(g);
+    for (size_t i = 0; ci && first && i < nc; i++) {
+      long rank = 0; /* distinct grid points ordered before this curve's */
+      for (size_t j = 0; j < nc; j++)
+        if (first[j])
+          rank += ci[j].diameter != ci[i].diameter ? ci[j].diameter < ci[i].diameter
+                  : ci[j].sigma0 != ci[i].sigma0   ? ci[j].sigma0 < ci[i].sigma0
+                                                   : ci[j].weibull_m < ci[i].weibull_m;
+      if (rank % o->holdout_every == o->holdout_every - 1) sur_dataset_set_holdout(ds, i, 1);
+    }
+    int oom = !ci || !first;
+    free(ci);
+    free(first);
+    if (oom) {
+      fprintf(stderr, "propcond: error: fit: out of memory marking the held-out points of %zu curves\n", nc);
+      rc = PC_EXIT_FAILED;
+      goto out;
+    }
   }
   sur_fit_params fp;
   sur_fit_defaults(&fp);
